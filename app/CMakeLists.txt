@@ -1,0 +1,26 @@
+# Settings (+ field table): GL-free, used by renderers, UI and app alike.
+add_library(tilelab_settings STATIC Settings.cpp)
+target_include_directories(tilelab_settings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tilelab_settings PUBLIC nlohmann_json::nlohmann_json)
+
+# The lab core: frame loop, CLI, exporters, headless run.
+add_library(tilelab_app STATIC Lab.cpp Cli.cpp Exporters.cpp RunHeadless.cpp)
+target_include_directories(tilelab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tilelab_app PUBLIC tilelab_renderers tilelab_settings CLI11::CLI11 PkgConfig::STB)
+
+add_executable(tilelab-headless main.cpp)
+target_link_libraries(tilelab-headless PRIVATE tilelab_app)
+
+if(TILELAB_WINDOWED)
+  set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+  add_executable(tilelab main.cpp RunWindowed.cpp Window.cpp
+                 ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+  target_compile_definitions(tilelab PRIVATE TILELAB_HAS_WINDOW=1)
+  target_include_directories(tilelab PRIVATE /usr/include/imgui/backends)
+  set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
+                              PROPERTIES COMPILE_OPTIONS "-w")
+  target_link_libraries(tilelab PRIVATE tilelab_app tilelab_ui PkgConfig::GLFW PkgConfig::IMGUI)
+  install(TARGETS tilelab tilelab-headless RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  install(TARGETS tilelab-headless RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

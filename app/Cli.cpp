@@ -1,0 +1,91 @@
+#include "Cli.h"
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace tl {
+
+std::string loadSettingsFile(const std::string& path, Settings& s) {
+    std::ifstream in(path);
+    if (!in) return "cannot open settings file '" + path + "'";
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        return "settings file '" + path + "': JSON syntax error at byte " + std::to_string(e.byte);
+    }
+    if (j.is_object() && j.contains("settings") && j["settings"].is_object()) j = j["settings"];
+    if (std::string e = applyJson(s, j); !e.empty()) return "settings file '" + path + "': " + e;
+    return "";
+}
+
+CliResult parseCommandLine(int argc, char** argv) {
+    CliResult r;
+    CLI::App app{"tilelab: a lab for tiled and clustered light culling (OpenGL 4.5)", "tilelab"};
+    app.get_formatter()->column_width(34);
+    app.add_flag("--headless", r.run.headless, "Render without a window (EGL, no X server)");
+    app.add_option("--screenshot", r.run.screenshot, "Write the final image (no UI) as PNG after the last frame");
+    app.add_option("--screenshot-ui", r.run.screenshotUi, "Window only: PNG including the ImGui layer");
+    app.add_option("--timings", r.run.timings, "Write one CSV row per frame");
+    app.add_option("--dump-tiles", r.run.dumpTiles, "Write the tile lists of the last frame as JSON (tiled renderers)");
+    app.add_option("--settings", r.run.settingsFile, "Read settings from a JSON preset first (flags override it)");
+    app.add_option("--egl-platform", r.run.eglPlatform, "Headless: force EGL platform 'device' or 'surfaceless'")
+        ->check(CLI::IsMember({"device", "surfaceless"}));
+    app.add_flag("--debug-gl", r.run.debugGl, "Request a debug GL context");
+
+    std::map<std::string, std::string> values;
+    std::map<std::string, CLI::Option*> opts;
+    Settings defaults;
+    for (const SettingsField& f : settingsFields()) {
+        std::string help = f.help;
+        if (!f.choices.empty()) {
+            help += " {";
+            for (size_t i = 0; i < f.choices.size(); ++i) help += (i ? "|" : "") + f.choices[i];
+            help += "}";
+        } else if (f.max > f.min) {
+            std::ostringstream ss;
+            ss << " [" << f.min << ", " << f.max << "]";
+            help += ss.str();
+        }
+        help += " (default " + fieldValueString(defaults, f) + ")";
+        opts[f.key] = app.add_option(cliFlag(f), values[f.key], help);
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        r.exitCode = app.exit(e);
+        return r;
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "tilelab: %s\n", e.what());
+        r.exitCode = 2;
+        return r;
+    }
+    if (!r.run.settingsFile.empty()) {
+        if (std::string e = loadSettingsFile(r.run.settingsFile, r.settings); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            r.exitCode = 2;
+            return r;
+        }
+    }
+    for (const SettingsField& f : settingsFields()) {
+        if (opts[f.key]->count() == 0) continue;
+        if (std::string e = setFromString(r.settings, f.key, values[f.key]); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            r.exitCode = 2;
+            return r;
+        }
+    }
+    if (std::string e = validate(r.settings); !e.empty()) {
+        std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+        r.exitCode = 2;
+        return r;
+    }
+    return r;
+}
+
+}  // namespace tl

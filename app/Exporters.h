@@ -1,0 +1,36 @@
+// Exporters: PNG (stb_image_write), timing CSV, and the tile dump JSON.
+// All return "" or a message naming the file and the reason (unwritable folder, disk full).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "FrameStats.h"
+#include "Settings.h"
+
+namespace tl {
+
+namespace binning { struct TileLists; }
+
+std::string writePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgbaTopRowFirst);
+// Reads a PNG into RGBA8 (tests, image comparisons).
+std::string readPng(const std::string& path, int& width, int& height, std::vector<uint8_t>& rgba);
+
+// One recorded frame: the settings it ran with and what it measured.
+struct FrameRecord {
+    Settings settings;
+    FrameStats stats;
+};
+
+std::vector<std::string> csvColumns();
+std::string csvRow(const FrameRecord& r);
+std::string writeCsv(const std::string& path, const std::vector<FrameRecord>& rows);
+
+struct TileDumpInfo {
+    std::string renderer, bounds, overflow;
+    float view[16], proj[16];
+    std::vector<float> lights;   // x,y,z,r per light (world)
+};
+std::string writeTileDump(const std::string& path, const TileDumpInfo& info, const binning::TileLists& lists);
+
+}  // namespace tl

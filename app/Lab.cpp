@@ -1,0 +1,209 @@
+#include "Lab.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+
+#include "GltfLoader.h"
+#include "ProceduralScenes.h"
+#include "CpuBinner.h"
+#include "gpu_shared.h"
+
+namespace tl {
+
+using Clock = std::chrono::steady_clock;
+
+Lab::Lab() {
+    mFrameUbo = gl::makeBuffer("frame UBO", sizeof(gpu::GpuFrame), nullptr, 0);
+}
+
+Lab::~Lab() = default;
+
+static bool isBuiltin(const std::string& name) {
+    for (const std::string& b : builtinSceneNames()) if (b == name) return true;
+    return name == "grass";
+}
+
+std::string Lab::loadScene(const Settings& s) {
+    Result<SceneData> r = isBuiltin(s.scene) ? makeBuiltinScene(s.scene) : loadGltf(s.scene, GltfLoadOptions{s.fitTo});
+    if (!r) return r.error();
+    auto scene = std::make_unique<SceneData>(std::move(r.value()));
+    auto gpuScene = std::make_unique<GpuScene>(*scene);
+    mScene = std::move(scene);
+    mGpuScene = std::move(gpuScene);
+    return "";
+}
+
+std::string Lab::apply(const Settings& in) {
+    Settings s = in;
+    std::string err;
+    const Settings old = mSettings;
+    bool sceneChanged = mFirst || s.scene != old.scene || s.fitTo != old.fitTo;
+    if (sceneChanged) {
+        if (std::string e = loadScene(s); !e.empty()) {
+            err = e;
+            s.scene = old.scene;   // keep the current scene
+            s.fitTo = old.fitTo;
+            sceneChanged = false;
+            if (!mScene) return err;
+        }
+    }
+    if (sceneChanged || s.camera != old.camera) {
+        const CameraBookmark* b = mScene->bookmark(s.camera);
+        if (!b) {
+            if (err.empty()) err = "scene '" + mScene->name + "' has no camera bookmark '" + s.camera + "'";
+            s.camera = sceneChanged ? "bench" : old.camera;
+            b = mScene->bookmark("bench");
+        }
+        if (b) mCamera.setBookmark(*b);
+        mCamera.nearPlane = mScene->nearPlane;
+        mCamera.farPlane = mScene->farPlane;
+    }
+    if (mFirst || s.renderer != old.renderer) {
+        std::string e;
+        auto r = makeRenderer(s.renderer, e);
+        if (!r) {
+            if (err.empty()) err = e;
+            s.renderer = old.renderer;
+        } else {
+            mRenderer = std::move(r);
+        }
+    }
+    bool lightsChanged = mFirst || sceneChanged || s.lights != old.lights || s.lightRadius != old.lightRadius ||
+                         s.lightRadiusSpread != old.lightRadiusSpread || s.lightDistribution != old.lightDistribution ||
+                         s.seed != old.seed || s.lightIntensity != old.lightIntensity;
+    mSettings = s;
+    mFirst = false;
+    if (lightsChanged) regenerateLights();
+    return err;
+}
+
+void Lab::regenerateLights() {
+    LightParams p;
+    p.count = uint32_t(mSettings.lights);
+    float r = mSettings.lightRadius > 0 ? mSettings.lightRadius : mScene->suggestedLightRadius;
+    p.radiusMin = r * (1.0f - mSettings.lightRadiusSpread);
+    p.radiusMax = r * (1.0f + mSettings.lightRadiusSpread);
+    p.distribution = parseLightDistribution(mSettings.lightDistribution).value_or(LightDistribution::Uniform);
+    p.seed = uint32_t(mSettings.seed);
+    mLights = generateLights(*mScene, p);
+    mTime = 0;
+    uploadLights();
+}
+
+void Lab::uploadLights() {
+    mLightsWorld.resize(mLights.size());
+    mGpuLights.resize(mLights.size());
+    for (size_t i = 0; i < mLights.size(); ++i) {
+        const Light& l = mLights[i];
+        mLightsWorld[i] = glm::vec4(l.position, l.radius);
+        mGpuLights[i].posRadius = mLightsWorld[i];
+        mGpuLights[i].colorIntensity = glm::vec4(l.color, l.intensity * mSettings.lightIntensity);
+    }
+    mLightBuffer.upload(mGpuLights.data(), mGpuLights.size() * sizeof(gpu::GpuLight));
+}
+
+void Lab::useScene(std::unique_ptr<SceneData> scene) {
+    mGpuScene = std::make_unique<GpuScene>(*scene);
+    mScene = std::move(scene);
+    if (const CameraBookmark* b = mScene->bookmark(mSettings.camera)) mCamera.setBookmark(*b);
+    mCamera.nearPlane = mScene->nearPlane;
+    mCamera.farPlane = mScene->farPlane;
+}
+
+void Lab::useLights(std::vector<Light> lights) {
+    mLights = std::move(lights);
+    uploadLights();
+}
+
+glm::mat4 Lab::viewMatrix() const { return mCamera.view(); }
+glm::mat4 Lab::projMatrix() const {
+    return mCamera.proj(float(mSettings.width) / float(std::max(mSettings.height, 1)));
+}
+
+FrameStats* Lab::statsOf(uint64_t frame) {
+    if (mHistory.empty()) return nullptr;
+    uint64_t first = mHistory.front().stats.frame;
+    if (frame < first || frame - first >= mHistory.size()) return nullptr;
+    return &mHistory[frame - first].stats;
+}
+
+void Lab::collectTimers() {
+    auto into = [&](gl::GpuTimer& t, double FrameStats::*m) {
+        t.collect([&](uint64_t f, double ms) { if (FrameStats* s = statsOf(f)) s->*m = ms; });
+    };
+    into(mTimers.frame, &FrameStats::gpuFrameMs);
+    into(mTimers.depth, &FrameStats::depthPrepassMs);
+    into(mTimers.tiling, &FrameStats::gpuTilingMs);
+    into(mTimers.shading, &FrameStats::shadingMs);
+}
+
+void Lab::frame(double dt) {
+    auto t0 = Clock::now();
+    gl::DebugGroup g("frame");
+    if (mSettings.animate) {
+        mTime += dt * mSettings.animationSpeed;
+        animateLights(mLights, mTime);
+        uploadLights();
+    }
+    mTargets.ensure(mSettings.width, mSettings.height, mSettings.msaa);
+    glm::mat4 view = viewMatrix(), proj = projMatrix();
+    gpu::GpuFrame f{};
+    f.view = view;
+    f.proj = proj;
+    f.viewProj = proj * view;
+    f.cameraPos = glm::vec4(mCamera.position, 1.0f);
+    f.ambient = glm::vec4(glm::vec3(mSettings.ambient), mSettings.exposure);
+    f.viewport = glm::uvec4(mSettings.width, mSettings.height, mSettings.tileSize,
+                            (mSettings.width + mSettings.tileSize - 1) / mSettings.tileSize);
+    f.counts = glm::uvec4(uint32_t(mLights.size()), mSettings.tileDepth,
+                          (mSettings.height + mSettings.tileSize - 1) / mSettings.tileSize, 0);
+    f.clip = glm::vec4(mCamera.nearPlane, mCamera.farPlane, 0, 0);
+    glNamedBufferSubData(mFrameUbo.id(), 0, sizeof f, &f);
+
+    FrameRecord rec{mSettings, FrameStats{}};
+    rec.stats.frame = mFrame;
+    mHistory.push_back(rec);
+    FrameStats& stats = mHistory.back().stats;
+    FrameContext ctx{mSettings, *mGpuScene, mTargets, view, proj, mCamera.position, mFrameUbo.id(),
+                     mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, stats, mTimers};
+    mTimers.frame.begin(mFrame);
+    mRenderer->render(ctx);
+    mTargets.resolveAndTonemap(mSettings.exposure);
+    mTimers.frame.end();
+    stats.cpuFrameMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    ++mFrame;
+    collectTimers();
+}
+
+void Lab::finishTimings() {
+    glFinish();
+    collectTimers();
+}
+
+std::string Lab::shaderErrors() const {
+    return mRenderer->shaderErrors() + mTargets.tonemapProgram().lastError();
+}
+
+std::string Lab::reloadShaders(bool force) {
+    mRenderer->reloadShaders(force);
+    mTargets.reloadShaders();
+    return shaderErrors();
+}
+
+std::string Lab::writeTileDump(const std::string& path) const {
+    const binning::TileLists* lists = mRenderer ? const_cast<Renderer&>(*mRenderer).tileLists() : nullptr;
+    if (!lists) return "--dump-tiles: renderer '" + mSettings.renderer + "' builds no tile lists";
+    TileDumpInfo info;
+    info.renderer = mSettings.renderer;
+    info.bounds = mSettings.bounds;
+    info.overflow = mSettings.overflow;
+    glm::mat4 v = viewMatrix(), p = projMatrix();
+    std::memcpy(info.view, &v[0][0], 64);
+    std::memcpy(info.proj, &p[0][0], 64);
+    info.lights.reserve(mLightsWorld.size() * 4);
+    for (const glm::vec4& l : mLightsWorld) for (int k = 0; k < 4; ++k) info.lights.push_back(l[k]);
+    return tl::writeTileDump(path, info, *lists);
+}
+
+}  // namespace tl

@@ -1,0 +1,184 @@
+// RunWindowed: the interactive lab. Each frame: events -> UI edits a pending Settings
+// copy -> Lab::apply when it differs (errors shown, previous state kept) -> camera
+// input -> Lab::frame -> blit the final image -> ImGui on top -> optional screenshots.
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include "Lab.h"
+#include "LabUi.h"
+#include "Run.h"
+#include "Window.h"
+
+namespace tl {
+namespace {
+
+std::string timestampedName(const Settings& s, const char* suffix) {
+    std::time_t t = std::time(nullptr);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
+    return std::string("tilelab-") + buf + "-" + s.renderer + "-" + std::to_string(s.lights) + "L-" +
+           std::to_string(s.tileSize) + "px" + suffix + ".png";
+}
+
+std::vector<uint8_t> readDefaultFramebuffer(int w, int h) {
+    std::vector<uint8_t> px(size_t(w) * h * 4), out(px.size());
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+    size_t row = size_t(w) * 4;
+    for (int y = 0; y < h; ++y) std::memcpy(&out[y * row], &px[(h - 1 - y) * row], row);
+    for (size_t i = 3; i < out.size(); i += 4) out[i] = 255;
+    return out;
+}
+
+void cameraInput(GLFWwindow* w, Camera& cam, double dt, const SceneData& scene) {
+    ImGuiIO& io = ImGui::GetIO();
+    if (!io.WantCaptureMouse) {
+        static double lx = 0, ly = 0;
+        static bool dragging = false;
+        double x, y;
+        glfwGetCursorPos(w, &x, &y);
+        bool right = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+        bool middle = glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+        if ((right || middle) && dragging) {
+            float dx = float(x - lx) * 0.2f, dy = float(y - ly) * 0.2f;
+            if (right) { cam.yawDeg += dx; cam.pitchDeg = std::clamp(cam.pitchDeg - dy, -89.0f, 89.0f); }
+            else cam.orbit(cam.position + cam.forward() * 10.0f, dx, -dy);   // orbit a point 10 m ahead
+        }
+        dragging = right || middle;
+        lx = x; ly = y;
+    }
+    if (!io.WantCaptureKeyboard) {
+        float speed = float(dt) * std::max(2.0f, glm::length(scene.bounds.size()) * 0.05f);
+        if (glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS) speed *= 4;
+        glm::vec3 f = cam.forward(), r = cam.right();
+        if (glfwGetKey(w, GLFW_KEY_W) == GLFW_PRESS) cam.position += f * speed;
+        if (glfwGetKey(w, GLFW_KEY_S) == GLFW_PRESS) cam.position -= f * speed;
+        if (glfwGetKey(w, GLFW_KEY_D) == GLFW_PRESS) cam.position += r * speed;
+        if (glfwGetKey(w, GLFW_KEY_A) == GLFW_PRESS) cam.position -= r * speed;
+        if (glfwGetKey(w, GLFW_KEY_E) == GLFW_PRESS) cam.position.y += speed;
+        if (glfwGetKey(w, GLFW_KEY_Q) == GLFW_PRESS) cam.position.y -= speed;
+    }
+}
+
+}  // namespace
+
+int runWindowed(const CliResult& cli) {
+#ifdef NDEBUG
+    bool debug = cli.run.debugGl;
+#else
+    bool debug = true;
+#endif
+    auto wr = Window::create(cli.settings.width, cli.settings.height, debug);
+    if (!wr) {
+        std::fprintf(stderr, "tilelab: %s\n", wr.error().c_str());
+        return 3;
+    }
+    std::unique_ptr<Window> win(wr.value());
+    try {
+        Lab lab;
+        if (std::string e = lab.apply(cli.settings); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            return 2;
+        }
+        ui::UiState ui;
+        ui.gpuName = (const char*)glGetString(GL_RENDERER);
+        ui.shaderErrors = lab.shaderErrors();
+        Settings pending = lab.settings();
+        auto last = std::chrono::steady_clock::now();
+        double reloadTimer = 0;
+        int frame = 0;
+        bool f5Prev = false, f12Prev = false;
+        while (!win->shouldClose()) {
+            auto now = std::chrono::steady_clock::now();
+            double dt = std::chrono::duration<double>(now - last).count();
+            last = now;
+            win->beginUi();
+            win->setVsync(lab.settings().vsync);
+            int fbw = 0, fbh = 0;
+            win->framebufferSize(fbw, fbh);
+            if (ui.matchWindow && fbw >= 16 && fbh >= 16) { pending.width = fbw; pending.height = fbh; }
+
+            std::vector<const FrameStats*> recent;
+            const auto& h = lab.history();
+            size_t n = std::min(h.size(), size_t(ui.graphFrames));
+            static std::vector<const FrameStats*> frozen;
+            for (size_t i = h.size() - n; i < h.size(); ++i) recent.push_back(&h[i].stats);
+            std::vector<std::string> cams;
+            for (const CameraBookmark& b : lab.scene().bookmarks) cams.push_back(b.name);
+            ui::UiRequests req = ui::drawLabUi(pending, ui, ui.pauseGraphs && !frozen.empty() ? frozen : recent, cams);
+            if (!ui.pauseGraphs) frozen = recent;
+
+            if (req.loadScene) pending.scene = ui.scenePath;
+            if (req.resetCamera) {
+                if (const CameraBookmark* b = lab.scene().bookmark(pending.camera)) lab.camera().setBookmark(*b);
+            }
+            if (pending != lab.settings()) {
+                std::string e = lab.apply(pending);
+                if (!e.empty()) { ui.message = e; ui.messageIsError = true; }
+                pending = lab.settings();   // what was refused snaps back
+                ui.shaderErrors = lab.shaderErrors();
+            }
+            bool f5 = glfwGetKey(win->handle(), GLFW_KEY_F5) == GLFW_PRESS;
+            reloadTimer += dt;
+            if (req.reloadShaders || (f5 && !f5Prev)) ui.shaderErrors = lab.reloadShaders(true);
+            else if (reloadTimer > 0.5) { reloadTimer = 0; ui.shaderErrors = lab.reloadShaders(false); }
+            f5Prev = f5;
+
+            cameraInput(win->handle(), lab.camera(), dt, lab.scene());
+            lab.frame(dt);
+
+            // Final image, scaled to the window.
+            glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            glViewport(0, 0, fbw, fbh);
+            glClearColor(0, 0, 0, 1);
+            glClear(GL_COLOR_BUFFER_BIT);
+            glBlitNamedFramebuffer(lab.targets().ldrFbo(), 0, 0, 0, lab.targets().width(), lab.targets().height(), 0, 0, fbw,
+                                   fbh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+            bool f12 = glfwGetKey(win->handle(), GLFW_KEY_F12) == GLFW_PRESS;
+            if (req.screenshot || (f12 && !f12Prev)) {
+                std::string name = timestampedName(lab.settings(), "");
+                auto px = lab.targets().readLdr();
+                std::string e = writePng(name, lab.targets().width(), lab.targets().height(), px);
+                ui.message = e.empty() ? "saved " + name : e;
+                ui.messageIsError = !e.empty();
+            }
+            f12Prev = f12;
+            win->endUi();
+            if (req.screenshotUi) {
+                std::string name = timestampedName(lab.settings(), "-ui");
+                std::string e = writePng(name, fbw, fbh, readDefaultFramebuffer(fbw, fbh));
+                ui.message = e.empty() ? "saved " + name : e;
+                ui.messageIsError = !e.empty();
+            }
+            ++frame;
+            if (cli.settings.frames > 0 && frame >= cli.settings.frames) {
+                if (!cli.run.screenshotUi.empty()) {
+                    std::string e = writePng(cli.run.screenshotUi, fbw, fbh, readDefaultFramebuffer(fbw, fbh));
+                    if (!e.empty()) std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+                }
+                win->swap();
+                break;
+            }
+            win->swap();
+        }
+        if (std::string e = writeOutputs(lab, cli.run); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            return 2;
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "tilelab: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace tl

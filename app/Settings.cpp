@@ -1,0 +1,209 @@
+#include "Settings.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace tl {
+namespace {
+
+#define F(key, member, group, help, ...) SettingsField{key, &Settings::member, group, help, __VA_ARGS__}
+
+std::vector<SettingsField> makeFields() {
+    std::vector<SettingsField> f = {
+        F("scene", scene, "Scene", "Scene: atrium, landscape (alias grass) or a .gltf/.glb file path", 0, 0, {}, false, true),
+        F("camera", camera, "Scene", "Camera bookmark of the scene (bench, overview, ...)", 0, 0, {}, false, true),
+        F("fit_to", fitTo, "Scene", "glTF: scale the model so its largest extent is this many metres (0 = as authored)", 0, 10000),
+        F("renderer", renderer, "Renderer", "Renderer", 0, 0,
+          {"forward", "tiled-cpu"}, false, true),
+        F("lights", lights, "Lights", "Number of point lights", 0, 1000000, {}, true, true),
+        F("light_radius", lightRadius, "Lights", "Mean light radius in world units (0 = the scene's suggestion)", 0, 1000, {}, false, true),
+        F("light_radius_spread", lightRadiusSpread, "Lights", "Radii vary in [R(1-s), R(1+s)]", 0, 1),
+        F("light_distribution", lightDistribution, "Lights", "Where lights are placed", 0, 0, {"uniform", "floor", "clusters"}, false, true),
+        F("seed", seed, "Lights", "Seed of the light generator (same seed, same lights, every platform)", 0, 2147483647, {}, false, true),
+        F("animate", animate, "Lights", "Animate lights (orbit and bob)", 0, 1),
+        F("animation_speed", animationSpeed, "Lights", "Animation speed factor", 0, 10),
+        F("light_intensity", lightIntensity, "Lights", "Intensity multiplier for every light", 0, 100),
+        F("tile_size", tileSize, "Tiling", "Tile size in pixels (S x S)", 4, 128, {}, false, true),
+        F("tile_depth", tileDepth, "Tiling", "Tile depth: the most lights one tile list holds", 1, 65535, {}, true, true),
+        F("bounds", bounds, "Tiling", "Screen bounds of a light: exact sphere, thesis AABB corners (made safe), or thesis corners as written",
+          0, 0, {"sphere", "aabb-corners", "naive-corners"}, false, true),
+        F("overflow", overflow, "Tiling", "When a tile is full: drop later lights (thesis), keep the most important, or unbounded lists",
+          0, 0, {"drop", "importance", "unbounded"}, false, true),
+        F("cpu_tiler", cpuTiler, "Tiling", "CPU tiler: the thesis's single-threaded loop, or the fast multi-threaded one", 0, 0,
+          {"thesis", "fast"}, false, true),
+        F("cpu_layout", cpuLayout, "Tiling", "Upload layout of CPU tile lists: the thesis's 3D texture, or compact SSBO lists", 0, 0,
+          {"texture3d", "compact"}, false, true),
+        F("cpu_threads", cpuThreads, "Tiling", "Threads of the fast CPU tiler (0 = all cores)", 0, 256),
+        F("width", width, "Quality", "Render width in pixels", 16, 16384, {}, false, true),
+        F("height", height, "Quality", "Render height in pixels", 16, 16384, {}, false, true),
+        F("msaa", msaa, "Quality", "MSAA samples (1, 2, 4, 8)", 1, 8, {}, false, true),
+        F("transparency", transparency, "Quality", "Draw alpha-blended surfaces (banners)", 0, 1, {}, false, true),
+        F("vsync", vsync, "Quality", "Vertical sync in the window", 0, 1),
+        F("exposure", exposure, "Quality", "Exposure before tone mapping", 0.01, 100),
+        F("ambient", ambient, "Quality", "Ambient light level", 0, 1),
+        F("frames", frames, "Run", "Frames to render (headless; window: 0 = until closed)", 0, 100000000),
+        F("overlay", overlay, "Run", "Overlay drawn over the image", 0, 0, {"none"}),
+    };
+    return f;
+}
+
+#undef F
+
+std::string numStr(double v) {
+    std::ostringstream ss;
+    ss << v;
+    return ss.str();
+}
+
+}  // namespace
+
+const std::vector<SettingsField>& settingsFields() {
+    static const std::vector<SettingsField> fields = makeFields();
+    return fields;
+}
+
+const SettingsField* findField(const std::string& key) {
+    for (const SettingsField& f : settingsFields())
+        if (key == f.key) return &f;
+    return nullptr;
+}
+
+std::string cliFlag(const SettingsField& f) {
+    std::string s = std::string("--") + f.key;
+    for (char& c : s) if (c == '_') c = '-';
+    return s;
+}
+
+std::string fieldValueString(const Settings& s, const SettingsField& f) {
+    return std::visit([&](auto m) -> std::string {
+        using T = std::decay_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) return s.*m;
+        else if constexpr (std::is_same_v<T, bool>) return (s.*m) ? "1" : "0";
+        else return numStr(double(s.*m));
+    }, f.member);
+}
+
+static std::string checkField(const Settings& s, const SettingsField& f) {
+    return std::visit([&](auto m) -> std::string {
+        using T = std::decay_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+            const std::string& v = s.*m;
+            if (f.choices.empty()) return v.empty() && std::string(f.key) == "scene" ? "scene: must not be empty" : "";
+            for (const std::string& c : f.choices) if (c == v) return "";
+            std::string allowed;
+            for (size_t i = 0; i < f.choices.size(); ++i) allowed += (i ? ", " : "") + f.choices[i];
+            return std::string(f.key) + ": unknown value '" + v + "' (allowed: " + allowed + ")";
+        } else if constexpr (std::is_same_v<T, bool>) {
+            return "";
+        } else {
+            double v = double(s.*m);
+            if (!std::isfinite(v) || v < f.min || v > f.max)
+                return std::string(f.key) + ": " + numStr(v) + " is out of range [" + numStr(f.min) + ", " + numStr(f.max) + "]";
+            return "";
+        }
+    }, f.member);
+}
+
+std::string validate(const Settings& s) {
+    for (const SettingsField& f : settingsFields())
+        if (std::string e = checkField(s, f); !e.empty()) return e;
+    if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8) return "msaa: " + std::to_string(s.msaa) + " is not one of 1, 2, 4, 8";
+    return "";
+}
+
+std::string setFromJson(Settings& s, const std::string& key, const nlohmann::json& v) {
+    const SettingsField* f = findField(key);
+    if (!f) return "unknown settings key '" + key + "'";
+    Settings copy = s;
+    std::string err = std::visit([&](auto m) -> std::string {
+        using T = std::decay_t<decltype(copy.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+            if (!v.is_string()) return key + ": expected a string, got " + v.dump();
+            copy.*m = v.get<std::string>();
+        } else if constexpr (std::is_same_v<T, bool>) {
+            if (v.is_boolean()) copy.*m = v.get<bool>();
+            else if (v.is_number_integer() && (v.get<long long>() == 0 || v.get<long long>() == 1)) copy.*m = v.get<long long>() == 1;
+            else return key + ": expected true or false, got " + v.dump();
+        } else if constexpr (std::is_same_v<T, int>) {
+            if (!v.is_number()) return key + ": expected an integer, got " + v.dump();
+            double d = v.get<double>();
+            if (d != std::floor(d)) return key + ": expected an integer, got " + v.dump();
+            if (d < f->min || d > f->max) return key + ": " + v.dump() + " is out of range [" + numStr(f->min) + ", " + numStr(f->max) + "]";
+            copy.*m = int(d);
+        } else {
+            if (!v.is_number()) return key + ": expected a number, got " + v.dump();
+            copy.*m = v.get<float>();
+        }
+        return "";
+    }, f->member);
+    if (!err.empty()) return err;
+    if (std::string e = checkField(copy, *f); !e.empty()) return e;
+    s = copy;
+    return "";
+}
+
+std::string applyJson(Settings& s, const nlohmann::json& obj) {
+    if (!obj.is_object()) return "settings must be a JSON object of key: value pairs";
+    Settings copy = s;
+    for (auto it = obj.begin(); it != obj.end(); ++it)
+        if (std::string e = setFromJson(copy, it.key(), it.value()); !e.empty()) return e;
+    if (std::string e = validate(copy); !e.empty()) return e;
+    s = copy;
+    return "";
+}
+
+nlohmann::json toJson(const Settings& s) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const SettingsField& f : settingsFields())
+        std::visit([&](auto m) { j[f.key] = s.*m; }, f.member);
+    return j;
+}
+
+}  // namespace tl
+
+namespace tl {
+
+std::string setFromString(Settings& s, const std::string& key, const std::string& text) {
+    const SettingsField* f = findField(key);
+    if (!f) return "unknown settings key '" + key + "'";
+    std::string flag = cliFlag(*f);
+    nlohmann::json v;
+    bool ok = std::visit([&](auto m) -> bool {
+        using T = std::decay_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) { v = text; return true; }
+        else if constexpr (std::is_same_v<T, bool>) {
+            if (text == "1" || text == "true" || text == "on" || text == "yes") v = true;
+            else if (text == "0" || text == "false" || text == "off" || text == "no") v = false;
+            else return false;
+            return true;
+        } else if constexpr (std::is_same_v<T, int>) {
+            try {
+                size_t pos = 0;
+                long long n = std::stoll(text, &pos);
+                if (pos != text.size()) return false;
+                v = n;
+                return true;
+            } catch (...) { return false; }
+        } else {
+            try {
+                size_t pos = 0;
+                double d = std::stod(text, &pos);
+                if (pos != text.size() || !std::isfinite(d)) return false;
+                v = d;
+                return true;
+            } catch (...) { return false; }
+        }
+    }, f->member);
+    if (!ok) {
+        const char* what = std::holds_alternative<int Settings::*>(f->member) ? "an integer"
+                           : std::holds_alternative<bool Settings::*>(f->member) ? "0 or 1" : "a number";
+        return flag + ": '" + text + "' is not " + what;
+    }
+    std::string e = setFromJson(s, key, v);
+    if (!e.empty() && e.rfind(key, 0) == 0) e = flag + e.substr(std::string(key).size());
+    return e;
+}
+
+}  // namespace tl

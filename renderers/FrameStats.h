@@ -1,0 +1,31 @@
+// FrameStats: one record per frame, the only source for the CSV, the graphs and the
+// stats panel. NaN means "not applicable / not measured" and becomes an empty CSV cell.
+// GPU times arrive a few frames late (timer queries are never waited on); the app
+// fills them into the record of the frame they belong to.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace tl {
+
+struct FrameStats {
+    static constexpr double NA = std::numeric_limits<double>::quiet_NaN();
+    uint64_t frame = 0;
+    double cpuTilingMs = NA;      // CPU binning
+    double uploadMs = NA;         // CPU time spent uploading tile lists
+    double gpuTilingMs = NA;      // compute culling dispatch
+    double depthPrepassMs = NA;
+    double shadingMs = NA;        // opaque + transparent shading
+    double gpuFrameMs = NA;       // whole frame on the GPU (all passes)
+    double cpuFrameMs = NA;       // wall time of the frame on the CPU
+    double visibleLights = NA;
+    double maxTileLights = NA;
+    double meanTileLights = NA;
+    double saturatedTiles = NA;
+    double droppedRefs = NA;
+    double uploadBytes = NA;
+    double tileMemoryBytes = NA;
+};
+
+}  // namespace tl

@@ -1,0 +1,50 @@
+// GpuScene: a SceneData uploaded to GL — one vertex/index buffer pair, one instance
+// buffer, mipmapped textures (sRGB for colour), and per-material GpuDraw records.
+// drawBatches() issues the draws of one alpha class with the material bound.
+#pragma once
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "GlUtil.h"
+#include "SceneData.h"
+#include "gpu_shared.h"
+
+namespace tl {
+
+enum class DrawClass { Opaque, Transparent };  // Opaque includes alpha-masked
+
+class GpuScene {
+public:
+    explicit GpuScene(const SceneData& scene);
+    GpuScene(const GpuScene&) = delete;
+    GpuScene& operator=(const GpuScene&) = delete;
+
+    // Binds the VAO and, per batch, material textures + draw UBO, then draws.
+    // Transparent batches are drawn back to front from eye (sorted by bounds centre).
+    void draw(DrawClass cls, const glm::vec3& eye) const;
+    bool hasTransparent() const { return !mTransparent.empty(); }
+    const SceneData& data() const { return *mData; }
+    uint64_t gpuBytes() const { return mBytes; }
+
+private:
+    struct Batch {
+        uint32_t firstIndex, indexCount, firstInstance, instanceCount;
+        int32_t baseVertex;
+        int material;
+        glm::vec3 center;  // world-space centre for sorting
+    };
+    void drawBatch(const Batch& b) const;
+
+    const SceneData* mData;
+    gl::VertexArray mVao;
+    gl::Buffer mVertices, mIndices, mInstances, mDraws;
+    std::vector<gl::Texture> mTextures;
+    gl::Texture mWhite;
+    std::vector<Batch> mOpaque, mTransparent;
+    std::vector<GLuint> mMaterialBase, mMaterialNormal;
+    std::vector<bool> mMaterialCull;
+    uint64_t mBytes = 0;
+};
+
+}  // namespace tl

@@ -1,0 +1,77 @@
+#include "RenderTargets.h"
+
+#include <cstring>
+#include <stdexcept>
+
+#include "gpu_shared.h"
+
+namespace tl {
+
+void RenderTargets::ensure(int w, int h, int samples) {
+    if (!mTonemap.valid() && mTonemap.name().empty()) {
+        mTonemap = gl::Program("tonemap", {{GL_VERTEX_SHADER, "post/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "post/tonemap.frag"}});
+        mTonemap.build();
+        mEmptyVao = gl::makeVertexArray("fullscreen VAO");
+    }
+    if (w == mWidth && h == mHeight && samples == mSamples) return;
+    mWidth = w; mHeight = h; mSamples = samples;
+    GLenum target = samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D;
+    mHdrColor = gl::makeTexture(target, "hdr colour");
+    mHdrDepth = gl::makeTexture(target, "hdr depth");
+    if (samples > 1) {
+        glTextureStorage2DMultisample(mHdrColor.id(), samples, GL_RGBA16F, w, h, GL_TRUE);
+        glTextureStorage2DMultisample(mHdrDepth.id(), samples, GL_DEPTH_COMPONENT32F, w, h, GL_TRUE);
+    } else {
+        glTextureStorage2D(mHdrColor.id(), 1, GL_RGBA16F, w, h);
+        glTextureStorage2D(mHdrDepth.id(), 1, GL_DEPTH_COMPONENT32F, w, h);
+    }
+    mHdrFbo = gl::makeFramebuffer("hdr FBO");
+    glNamedFramebufferTexture(mHdrFbo.id(), GL_COLOR_ATTACHMENT0, mHdrColor.id(), 0);
+    glNamedFramebufferTexture(mHdrFbo.id(), GL_DEPTH_ATTACHMENT, mHdrDepth.id(), 0);
+
+    mResolvedColor = gl::makeTexture(GL_TEXTURE_2D, "resolved hdr colour");
+    glTextureStorage2D(mResolvedColor.id(), 1, GL_RGBA16F, w, h);
+    glTextureParameteri(mResolvedColor.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(mResolvedColor.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    mResolvedFbo = gl::makeFramebuffer("resolved FBO");
+    glNamedFramebufferTexture(mResolvedFbo.id(), GL_COLOR_ATTACHMENT0, mResolvedColor.id(), 0);
+
+    mLdrColor = gl::makeTexture(GL_TEXTURE_2D, "ldr colour (sRGB values)");
+    glTextureStorage2D(mLdrColor.id(), 1, GL_RGBA8, w, h);
+    mLdrFbo = gl::makeFramebuffer("ldr FBO");
+    glNamedFramebufferTexture(mLdrFbo.id(), GL_COLOR_ATTACHMENT0, mLdrColor.id(), 0);
+    for (GLuint fbo : {mHdrFbo.id(), mResolvedFbo.id(), mLdrFbo.id()})
+        if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            throw std::runtime_error("incomplete framebuffer (" + std::to_string(w) + "x" + std::to_string(h) + ", " +
+                                     std::to_string(samples) + " samples)");
+}
+
+void RenderTargets::resolveAndTonemap(float exposure) {
+    gl::DebugGroup g("resolve + tonemap");
+    glBlitNamedFramebuffer(mHdrFbo.id(), mResolvedFbo.id(), 0, 0, mWidth, mHeight, 0, 0, mWidth, mHeight,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, mLdrFbo.id());
+    glViewport(0, 0, mWidth, mHeight);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    if (mTonemap.valid()) {
+        mTonemap.use();
+        glProgramUniform1f(mTonemap.id(), 0, exposure);
+        glBindTextureUnit(gpu::TL_TEX_HDR, mResolvedColor.id());
+        glBindVertexArray(mEmptyVao.id());
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glBindVertexArray(0);
+    }
+}
+
+std::vector<uint8_t> RenderTargets::readLdr() const {
+    std::vector<uint8_t> px(size_t(mWidth) * mHeight * 4), out(px.size());
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glGetTextureImage(mLdrColor.id(), 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(px.size()), px.data());
+    size_t row = size_t(mWidth) * 4;
+    for (int y = 0; y < mHeight; ++y) std::memcpy(&out[y * row], &px[(mHeight - 1 - y) * row], row);
+    return out;
+}
+
+}  // namespace tl

@@ -1,0 +1,61 @@
+// Renderer: the interface every renderer implements (one file pair each), and the
+// per-frame context the app hands it. A renderer owns its programs and GPU structures,
+// reads Settings directly (it notices changes itself), and fills FrameStats.
+//
+//   App ──► FrameContext{settings, scene, lights, camera, targets, timers, stats}
+//        ──► Renderer::render()  ──► targets.hdr  ──► resolve + tonemap ──► targets.ldr
+#pragma once
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "FrameStats.h"
+#include "GlUtil.h"
+#include "GpuScene.h"
+#include "RenderTargets.h"
+#include "Settings.h"
+
+namespace tl {
+
+namespace binning { struct TileLists; }
+
+struct PassTimers {
+    gl::GpuTimer frame, depth, tiling, shading;
+};
+
+struct FrameContext {
+    const Settings& settings;
+    const GpuScene& scene;
+    RenderTargets& targets;
+    glm::mat4 view, proj;
+    glm::vec3 eye;
+    GLuint frameUbo;                         // GpuFrame, bound at TL_UBO_FRAME
+    GLuint lightSsbo;                        // GpuLight[lightCount], bound at TL_SSBO_LIGHTS
+    uint32_t lightCount;
+    std::span<const glm::vec4> lightsWorld;  // xyz, radius: the same lights, for CPU binning
+    uint64_t frameIndex;
+    FrameStats& stats;
+    PassTimers& timers;
+};
+
+class Renderer {
+public:
+    virtual ~Renderer() = default;
+    virtual const char* name() const = 0;
+    virtual void render(FrameContext& ctx) = 0;
+    // Rebuild programs whose files changed (force: all). Returns true if anything rebuilt.
+    virtual bool reloadShaders(bool force) = 0;
+    // Compile errors of the last build (file:line: message), empty when all good.
+    virtual std::string shaderErrors() const = 0;
+    // Tile lists of the last frame, for the dump and the overlays (tiled renderers only).
+    virtual const binning::TileLists* tileLists() const { return nullptr; }
+};
+
+std::vector<std::string> rendererNames();
+// nullptr + message for an unknown name.
+std::unique_ptr<Renderer> makeRenderer(const std::string& name, std::string& error);
+
+}  // namespace tl

@@ -1,0 +1,611 @@
+// CpuBinner.cpp: the two CPU tilers (see CpuBinner.h for the picture).
+//
+// Sections: 1 worker pool | 2 per-light records and per-row spans | 3 selection (Importance)
+//           4 thesis variant | 5 fast variant | 6 CpuBinner
+#include "CpuBinner.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cassert>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "light_bounds.h"
+
+namespace tl::binning {
+
+namespace {
+constexpr std::array<std::string_view, 2> VARIANT_NAMES = {"thesis", "fast"};
+// Below this many lights the fast variant runs on the calling thread only: waking the pool
+// costs more than binning them.
+constexpr size_t PARALLEL_MIN_LIGHTS = 256;
+constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
+
+inline void cpuRelax()
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#else
+    std::this_thread::yield();
+#endif
+}
+
+// Spin a little (the next phase is usually microseconds away), then sleep on the futex.
+inline void waitWhileEqual(const std::atomic<uint32_t>& a, uint32_t old)
+{
+    for (int i = 0; i < SPIN_ITERATIONS; ++i) {
+        if (a.load(std::memory_order_acquire) != old) return;
+        cpuRelax();
+    }
+    while (a.load(std::memory_order_acquire) == old) a.wait(old, std::memory_order_acquire);
+}
+}  // namespace
+
+std::string_view toString(CpuTilerVariant v) { return VARIANT_NAMES[size_t(v)]; }
+
+std::optional<CpuTilerVariant> parseCpuTilerVariant(std::string_view s)
+{
+    for (size_t i = 0; i < VARIANT_NAMES.size(); ++i)
+        if (VARIANT_NAMES[i] == s) return CpuTilerVariant(i);
+    return std::nullopt;
+}
+
+std::span<const std::string_view> cpuTilerVariantNames() { return VARIANT_NAMES; }
+
+// ---- 1 Worker pool ----------------------------------------------------------------------
+// `size` participants: the caller is participant 0, size-1 threads live as long as the pool.
+// run(fn) calls fn(tid) on every participant and returns when all are done; barrier() inside.
+class WorkerPool {
+public:
+    explicit WorkerPool(int size) : mSize(size)
+    {
+        for (int t = 1; t < size; ++t) mThreads.emplace_back([this, t] { workerLoop(t); });
+    }
+    ~WorkerPool()
+    {
+        mStop.store(true, std::memory_order_release);
+        mGeneration.fetch_add(1, std::memory_order_acq_rel);
+        mGeneration.notify_all();
+        for (std::thread& t : mThreads) t.join();
+    }
+    int size() const { return mSize; }
+
+    template <class F> void run(F& fn)
+    {
+        mFn = [](void* ctx, int tid) { (*static_cast<F*>(ctx))(tid); };
+        mCtx = &fn;
+        mDone.store(0, std::memory_order_relaxed);
+        mGeneration.fetch_add(1, std::memory_order_acq_rel);
+        mGeneration.notify_all();
+        mFn(mCtx, 0);
+        const uint32_t workers = uint32_t(mSize - 1);
+        for (uint32_t d; (d = mDone.load(std::memory_order_acquire)) != workers;) waitWhileEqual(mDone, d);
+    }
+
+    void barrier()
+    {
+        if (mSize == 1) return;
+        const uint32_t gen = mBarrierGen.load(std::memory_order_acquire);
+        if (mBarrierCount.fetch_add(1, std::memory_order_acq_rel) + 1 == uint32_t(mSize)) {
+            mBarrierCount.store(0, std::memory_order_relaxed);
+            mBarrierGen.fetch_add(1, std::memory_order_acq_rel);
+            mBarrierGen.notify_all();
+        } else {
+            waitWhileEqual(mBarrierGen, gen);
+        }
+    }
+
+private:
+    void workerLoop(int tid)
+    {
+        uint32_t seen = 0;
+        for (;;) {
+            waitWhileEqual(mGeneration, seen);
+            seen = mGeneration.load(std::memory_order_acquire);
+            if (mStop.load(std::memory_order_acquire)) return;
+            mFn(mCtx, tid);
+            mDone.fetch_add(1, std::memory_order_acq_rel);
+            mDone.notify_all();
+        }
+    }
+
+    int mSize;
+    std::vector<std::thread> mThreads;
+    void (*mFn)(void*, int) = nullptr;
+    void* mCtx = nullptr;
+    std::atomic<uint32_t> mGeneration{0};
+    std::atomic<uint32_t> mDone{0};
+    std::atomic<bool> mStop{false};
+    std::atomic<uint32_t> mBarrierCount{0};
+    std::atomic<uint32_t> mBarrierGen{0};
+};
+
+namespace {
+
+// ---- 2 Per-light records and per-row spans ----------------------------------------------
+struct FrameCtx {
+    ViewSetup view;
+    TileGrid grid;
+    BoundsMethod method = BoundsMethod::Sphere;
+    bool refine = false;   // refineRows && method == Sphere
+    uint32_t depth = 1;
+    std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
+    const glm::vec2* lineKq = nullptr;     // tl_screenLineSlope of row boundary j (y = min(jS, H))
+};
+
+struct LightRec {          // 64 bytes: one visible light that touches at least one tile
+    glm::vec4 rect;        // pixel rect, clipped
+    glm::vec4 ext;         // tl_sphereExtremesX (only when refining)
+    glm::vec3 center;      // view space
+    float radius;
+    float weight;          // r / max(|c|, near): the distance half of the importance
+    uint32_t id;
+    int16_t tx0, ty0, tx1, ty1;
+};
+
+struct RowSpan {
+    float x0, x1;          // pixels
+    int tx0, tx1;          // tiles, empty when tx0 > tx1
+};
+
+enum class RecResult { Culled, Offscreen, Tiles };
+
+inline RecResult computeRec(uint32_t id, const glm::vec4& light, const FrameCtx& f, LightRec& out)
+{
+    const glm::vec3 world(light);
+    const float r = light.w;
+    // Cull in world space with planes normalized once per frame (tl_sphereInFrustum's test).
+    for (const glm::vec4& p : f.worldPlanes)
+        if (p.x * world.x + p.y * world.y + p.z * world.z + p.w < -r) return RecResult::Culled;
+    const glm::vec3 c(f.view.view * glm::vec4(world, 1.0f));
+    glm::vec4 rect;
+    switch (f.method) {
+    case BoundsMethod::Sphere: rect = gpu::tl_boundsSphereUnculled(c, r, f.view.proj, f.view.viewport); break;
+    case BoundsMethod::AabbCorners: rect = gpu::tl_boundsAabbCorners(world, r, f.view.viewProj, f.view.viewport); break;
+    default: rect = gpu::tl_boundsNaiveCorners(world, r, f.view.viewProj, f.view.viewport); break;
+    }
+    const glm::ivec4 t = gpu::tl_pixelRectToTiles(rect, f.grid.tileSize, f.grid.tilesX, f.grid.tilesY);
+    if (t.x > t.z) return RecResult::Offscreen;
+    out.rect = rect;
+    out.center = c;
+    out.radius = r;
+    out.weight = r / std::max(glm::length(c), f.view.nearZ);
+    out.id = id;
+    out.tx0 = int16_t(t.x);
+    out.ty0 = int16_t(t.y);
+    out.tx1 = int16_t(t.z);
+    out.ty1 = int16_t(t.w);
+    if (f.refine && t.y != t.w && t.x != t.z)
+        out.ext = gpu::tl_sphereExtremesX(c, r, f.view.proj, f.view.viewport);
+    return RecResult::Tiles;
+}
+
+// The light's x span inside tile row ty. Without refinement: the rect. With: the exact span of
+// the near-clipped sphere inside the row band (tl_sphereRowSpan's reasoning, one line per side:
+// the band edge nearer the side's extreme), intersected with the rect; a numerically empty
+// refined span falls back to the rect (conservative).
+inline RowSpan rowSpan(const LightRec& l, uint32_t ty, const FrameCtx& f)
+{
+    glm::vec2 s(l.rect.x, l.rect.z);
+    if (f.refine && l.ty0 != l.ty1 && l.tx0 != l.tx1) {
+        const TileGrid& g = f.grid;
+        const float y0 = float(ty * g.tileSize);
+        const float y1 = float(std::min((ty + 1) * g.tileSize, g.height));
+        const uint32_t lineLo = l.ext.y < y0 ? ty : ty + 1, lineHi = l.ext.w < y0 ? ty : ty + 1;
+        const bool loInside = l.ext.y >= y0 && l.ext.y <= y1, hiInside = l.ext.w >= y0 && l.ext.w <= y1;
+        glm::vec2 a(0.0f), b(0.0f);
+        if (!loInside) a = gpu::tl_sphereSpanOnLine(l.center, l.radius, f.lineKq[lineLo], f.view.nearZ, f.view.proj, f.view.viewport);
+        if (!hiInside) {
+            b = (!loInside && lineHi == lineLo)
+                    ? a : gpu::tl_sphereSpanOnLine(l.center, l.radius, f.lineKq[lineHi], f.view.nearZ, f.view.proj, f.view.viewport);
+        }
+        glm::vec2 rs(loInside ? l.ext.x : a.x, hiInside ? l.ext.z : b.y);
+        rs.x = std::max(rs.x, s.x);
+        rs.y = std::min(rs.y, s.y);
+        if (rs.x <= rs.y) s = rs;
+    }
+    const glm::ivec2 t = gpu::tl_pixelSpanToTiles(s.x, s.y, f.grid.tileSize, f.grid.tilesX);
+    return {s.x, s.y, std::max(t.x, int(l.tx0)), std::min(t.y, int(l.tx1))};
+}
+
+inline float tileImportance(const LightRec& l, const RowSpan& s, uint32_t tx, uint32_t ty, const TileGrid& g)
+{
+    const glm::vec4 t = g.tilePixelRect(tx, ty);
+    const float ox = std::max(0.0f, std::min(s.x1, t.z) - std::max(s.x0, t.x)) / (t.z - t.x);
+    const float oy = std::max(0.0f, std::min(l.rect.w, t.w) - std::max(l.rect.y, t.y)) / (t.w - t.y);
+    return ox * oy * l.weight;
+}
+
+// ---- 3 Selection (Importance) -----------------------------------------------------------
+struct Candidate {
+    uint32_t id;
+    float importance;
+};
+
+// Keeps the `depth` best of c[0..n) (importance desc, then id asc), writes them to `out` in
+// ascending id. Returns the number kept.
+inline uint32_t selectTop(Candidate* c, uint32_t n, uint32_t depth, uint32_t* out)
+{
+    if (n > depth) {
+        std::nth_element(c, c + depth, c + n, [](const Candidate& a, const Candidate& b) {
+            return a.importance > b.importance || (a.importance == b.importance && a.id < b.id);
+        });
+        std::sort(c, c + depth, [](const Candidate& a, const Candidate& b) { return a.id < b.id; });
+        n = depth;
+    }
+    for (uint32_t i = 0; i < n; ++i) out[i] = c[i].id;
+    return n;
+}
+
+// Per-thread scratch, grown on demand and kept across frames.
+struct Scratch {
+    std::vector<uint32_t> next;      // union-find "next non-full tile" of a row
+    std::vector<int32_t> diff;       // difference array of candidate counts in a row
+    std::vector<uint32_t> cnt, off, cur;
+    std::vector<RowSpan> spans;
+    std::vector<Candidate> cand;
+    alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
+};
+
+template <class T> inline void growTo(std::vector<T>& v, size_t n)
+{
+    if (v.size() < n) v.resize(n);
+}
+
+inline uint32_t findNonFull(uint32_t* next, uint32_t x)
+{
+    while (next[x] != x) {
+        next[x] = next[next[x]];
+        x = next[x];
+    }
+    return x;
+}
+
+}  // namespace
+
+// ---- Impl -------------------------------------------------------------------------------
+struct CpuBinner::Impl {
+    BinningOptions options;
+    double lastMs = 0.0;
+    std::unique_ptr<WorkerPool> pool;
+    std::vector<LightRec> recs;              // fast: slot s of chunk c lives in [c's first light, ...)
+    std::vector<uint32_t> rowCount;          // fast: [chunk * rows + row]
+    std::vector<uint32_t> rowCursor;         // fast: write cursors, same layout
+    std::vector<uint32_t> rowStart;          // rows + 1
+    std::vector<uint32_t> rowList;           // slots of the lights touching each row, ascending
+    std::vector<glm::ivec2> rowTiles;        // Unbounded: tile span of each row-list entry
+    std::vector<uint32_t> chunkEnd, chunkVisible;
+    std::vector<Scratch> scratch;            // one per thread
+    std::atomic<uint32_t> nextRow{0};
+    // thesis
+    std::vector<RowSpan> thesisRows;
+    std::vector<uint32_t> candOffset, candCursor;
+    std::vector<Candidate> cand;
+    std::vector<glm::vec2> lineKq;           // per row boundary, see FrameCtx
+
+    int resolvedThreads() const
+    {
+        if (options.threads > 0) return options.threads;
+        return std::max(1, int(std::thread::hardware_concurrency()));
+    }
+
+    void prepareOut(const FrameCtx& f, TileLists& out) const
+    {
+        const uint32_t tiles = f.grid.tileCount();
+        out.grid = f.grid;
+        out.depth = f.depth;
+        out.policy = options.overflow;
+        out.offset.resize(tiles);
+        out.count.resize(tiles);
+        out.dropped.resize(tiles);
+        if (options.overflow != OverflowPolicy::Unbounded) out.indices.resize(size_t(tiles) * f.depth);
+    }
+
+    void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
+    void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
+    void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
+    void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
+};
+
+// ---- 4 Thesis variant -------------------------------------------------------------------
+void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
+{
+    const TileGrid& g = f.grid;
+    const uint32_t tiles = g.tileCount(), depth = f.depth;
+    const OverflowPolicy policy = options.overflow;
+    std::fill(out.count.begin(), out.count.end(), 0u);
+    std::fill(out.dropped.begin(), out.dropped.end(), 0u);
+    growTo(thesisRows, g.tilesY);
+    uint32_t visible = 0;
+    // Drop: the thesis loop. Others: pass 0 counts candidates, pass 1 stores them.
+    const int passes = policy == OverflowPolicy::Drop ? 1 : 2;
+    if (passes == 2) {
+        growTo(candOffset, tiles + 1);
+        growTo(candCursor, tiles);
+        std::fill(candCursor.begin(), candCursor.begin() + tiles, 0u);
+    }
+    for (int pass = 0; pass < passes; ++pass) {
+        visible = 0;
+        for (uint32_t id = 0; id < lights.size(); ++id) {
+            LightRec l;
+            const RecResult res = computeRec(id, lights[id], f, l);
+            if (res == RecResult::Culled) continue;
+            ++visible;
+            if (res != RecResult::Tiles) continue;
+            for (int ty = l.ty0; ty <= l.ty1; ++ty) thesisRows[ty] = rowSpan(l, uint32_t(ty), f);
+            for (int tx = l.tx0; tx <= l.tx1; ++tx) {      // the thesis: x outer, y inner
+                for (int ty = l.ty0; ty <= l.ty1; ++ty) {
+                    const RowSpan& rs = thesisRows[ty];
+                    if (tx < rs.tx0 || tx > rs.tx1) continue;
+                    const uint32_t t = g.index(uint32_t(tx), uint32_t(ty));
+                    if (policy == OverflowPolicy::Drop) {
+                        if (out.count[t] < depth) out.indices[size_t(t) * depth + out.count[t]++] = id;
+                        else ++out.dropped[t];
+                    } else if (pass == 0) {
+                        ++out.count[t];
+                    } else {
+                        const float imp = policy == OverflowPolicy::Importance
+                                              ? tileImportance(l, rs, uint32_t(tx), uint32_t(ty), g) : 0.0f;
+                        cand[candOffset[t] + candCursor[t]++] = {id, imp};
+                    }
+                }
+            }
+        }
+        if (pass == 0 && passes == 2) {
+            uint32_t sum = 0;
+            for (uint32_t t = 0; t < tiles; ++t) {
+                candOffset[t] = sum;
+                sum += out.count[t];
+            }
+            candOffset[tiles] = sum;
+            growTo(cand, sum);
+        }
+    }
+    if (policy == OverflowPolicy::Drop) {
+        for (uint32_t t = 0; t < tiles; ++t) out.offset[t] = t * depth;
+    } else if (policy == OverflowPolicy::Unbounded) {
+        out.indices.resize(candOffset[tiles]);
+        for (uint32_t t = 0; t < tiles; ++t) {
+            out.offset[t] = candOffset[t];
+            for (uint32_t k = 0; k < out.count[t]; ++k) out.indices[candOffset[t] + k] = cand[candOffset[t] + k].id;
+        }
+    } else {
+        for (uint32_t t = 0; t < tiles; ++t) {
+            const uint32_t n = out.count[t];
+            out.offset[t] = t * depth;
+            out.count[t] = selectTop(cand.data() + candOffset[t], n, depth, out.indices.data() + size_t(t) * depth);
+            out.dropped[t] = n - out.count[t];
+        }
+    }
+    out.visibleLights = visible;
+}
+
+// ---- 5 Fast variant ---------------------------------------------------------------------
+void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const uint32_t n = f.grid.tilesX, base = row * n, depth = f.depth;
+    const uint32_t e0 = rowStart[row], e1 = rowStart[row + 1];
+    uint32_t* count = out.count.data() + base;
+    uint32_t* dropped = out.dropped.data() + base;
+    growTo(s.diff, n + 1);
+    std::fill(s.diff.begin(), s.diff.begin() + n + 1, 0);
+    switch (options.overflow) {
+    case OverflowPolicy::Drop: {
+        growTo(s.next, n + 1);
+        for (uint32_t x = 0; x <= n; ++x) s.next[x] = x;
+        std::fill(count, count + n, 0u);
+        uint32_t* indices = out.indices.data() + size_t(base) * depth;
+        for (uint32_t e = e0; e < e1; ++e) {
+            const LightRec& l = recs[rowList[e]];
+            const RowSpan rs = rowSpan(l, row, f);
+            if (rs.tx0 > rs.tx1) continue;
+            ++s.diff[rs.tx0];
+            --s.diff[rs.tx1 + 1];
+            for (uint32_t x = findNonFull(s.next.data(), uint32_t(rs.tx0)); x <= uint32_t(rs.tx1);
+                 x = findNonFull(s.next.data(), x + 1)) {
+                indices[size_t(x) * depth + count[x]] = l.id;
+                if (++count[x] == depth) s.next[x] = x + 1;
+            }
+        }
+        int32_t run = 0;
+        for (uint32_t x = 0; x < n; ++x) {
+            run += s.diff[x];
+            dropped[x] = uint32_t(run) - count[x];
+            out.offset[base + x] = (base + x) * depth;
+        }
+        break;
+    }
+    case OverflowPolicy::Unbounded: {
+        for (uint32_t e = e0; e < e1; ++e) {
+            const RowSpan rs = rowSpan(recs[rowList[e]], row, f);
+            rowTiles[e] = {rs.tx0, rs.tx1};
+            if (rs.tx0 > rs.tx1) continue;
+            ++s.diff[rs.tx0];
+            --s.diff[rs.tx1 + 1];
+        }
+        int32_t run = 0;
+        for (uint32_t x = 0; x < n; ++x) {
+            run += s.diff[x];
+            count[x] = uint32_t(run);
+            dropped[x] = 0;
+        }
+        break;
+    }
+    case OverflowPolicy::Importance: {
+        growTo(s.spans, e1 - e0);
+        for (uint32_t e = e0; e < e1; ++e) {
+            const RowSpan rs = rowSpan(recs[rowList[e]], row, f);
+            s.spans[e - e0] = rs;
+            if (rs.tx0 > rs.tx1) continue;
+            ++s.diff[rs.tx0];
+            --s.diff[rs.tx1 + 1];
+        }
+        growTo(s.off, n + 1);
+        growTo(s.cur, n);
+        int32_t run = 0;
+        uint32_t total = 0;
+        for (uint32_t x = 0; x < n; ++x) {
+            run += s.diff[x];
+            s.off[x] = total;
+            s.cur[x] = 0;
+            total += uint32_t(run);
+        }
+        s.off[n] = total;
+        growTo(s.cand, total);
+        for (uint32_t e = e0; e < e1; ++e) {
+            const RowSpan& rs = s.spans[e - e0];
+            const LightRec& l = recs[rowList[e]];
+            for (int x = rs.tx0; x <= rs.tx1; ++x)
+                s.cand[s.off[x] + s.cur[x]++] = {l.id, tileImportance(l, rs, uint32_t(x), row, f.grid)};
+        }
+        uint32_t* indices = out.indices.data() + size_t(base) * depth;
+        for (uint32_t x = 0; x < n; ++x) {
+            const uint32_t cands = s.off[x + 1] - s.off[x];
+            count[x] = selectTop(s.cand.data() + s.off[x], cands, depth, indices + size_t(x) * depth);
+            dropped[x] = cands - count[x];
+            out.offset[base + x] = (base + x) * depth;
+        }
+        break;
+    }
+    }
+}
+
+void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const uint32_t n = f.grid.tilesX, base = row * n;
+    growTo(s.cur, n);
+    for (uint32_t x = 0; x < n; ++x) s.cur[x] = out.offset[base + x];
+    for (uint32_t e = rowStart[row]; e < rowStart[row + 1]; ++e) {
+        const uint32_t id = recs[rowList[e]].id;
+        for (int x = rowTiles[e].x; x <= rowTiles[e].y; ++x) out.indices[s.cur[x]++] = id;
+    }
+}
+
+void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
+{
+    const size_t count = lights.size();
+    const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
+    if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
+    const uint32_t rows = f.grid.tilesY, tiles = f.grid.tileCount();
+    const bool unbounded = options.overflow == OverflowPolicy::Unbounded;
+    growTo(recs, count);
+    growTo(rowCount, size_t(threads) * rows);
+    growTo(rowCursor, size_t(threads) * rows);
+    growTo(rowStart, rows + 1);
+    growTo(chunkEnd, threads);
+    growTo(chunkVisible, threads);
+    if (scratch.size() < size_t(threads)) scratch.resize(threads);
+    nextRow.store(0, std::memory_order_relaxed);
+    std::atomic<uint32_t> nextFill{0};
+
+    auto region = [&](int tid) {
+        auto barrier = [&] { if (threads > 1) pool->barrier(); };
+        // A: records + per-row counts of this chunk.
+        const size_t i0 = count * size_t(tid) / size_t(threads), i1 = count * size_t(tid + 1) / size_t(threads);
+        uint32_t* rc = rowCount.data() + size_t(tid) * rows;
+        std::fill(rc, rc + rows, 0u);
+        size_t slot = i0;
+        uint32_t visible = 0;
+        for (size_t i = i0; i < i1; ++i) {
+            const RecResult res = computeRec(uint32_t(i), lights[i], f, recs[slot]);
+            if (res == RecResult::Culled) continue;
+            ++visible;
+            if (res != RecResult::Tiles) continue;
+            for (int ty = recs[slot].ty0; ty <= recs[slot].ty1; ++ty) ++rc[ty];
+            ++slot;
+        }
+        chunkEnd[tid] = uint32_t(slot);
+        chunkVisible[tid] = visible;
+        barrier();
+        if (tid == 0) {
+            uint32_t pos = 0;
+            for (uint32_t row = 0; row < rows; ++row) {
+                rowStart[row] = pos;
+                for (int c = 0; c < threads; ++c) {
+                    rowCursor[size_t(c) * rows + row] = pos;
+                    pos += rowCount[size_t(c) * rows + row];
+                }
+            }
+            rowStart[rows] = pos;
+            growTo(rowList, pos);
+            if (unbounded) growTo(rowTiles, pos);
+        }
+        barrier();
+        // A2: row lists; chunk order + ascending slots = ascending light id within each row.
+        uint32_t* cursor = rowCursor.data() + size_t(tid) * rows;
+        for (size_t s = i0; s < chunkEnd[tid]; ++s)
+            for (int ty = recs[s].ty0; ty <= recs[s].ty1; ++ty) rowList[cursor[ty]++] = uint32_t(s);
+        barrier();
+        // B: rows handed out dynamically; each row owns its tiles.
+        Scratch& sc = scratch[tid];
+        for (uint32_t row; (row = nextRow.fetch_add(1, std::memory_order_relaxed)) < rows;)
+            processRow(row, sc, f, out);
+        if (unbounded) {
+            barrier();
+            if (tid == 0) {
+                uint32_t sum = 0;
+                for (uint32_t t = 0; t < tiles; ++t) {
+                    out.offset[t] = sum;
+                    sum += out.count[t];
+                }
+                out.indices.resize(sum);
+            }
+            barrier();
+            for (uint32_t row; (row = nextFill.fetch_add(1, std::memory_order_relaxed)) < rows;)
+                fillRowUnbounded(row, sc, f, out);
+        }
+    };
+    if (threads > 1) pool->run(region);
+    else region(0);
+
+    uint32_t visible = 0;
+    for (int c = 0; c < threads; ++c) visible += chunkVisible[c];
+    out.visibleLights = visible;
+}
+
+// ---- 6 CpuBinner ------------------------------------------------------------------------
+CpuBinner::CpuBinner() : mImpl(std::make_unique<Impl>()) {}
+CpuBinner::~CpuBinner() = default;
+
+void CpuBinner::setOptions(const BinningOptions& options)
+{
+    assert(options.tileDepth >= 1);
+    mImpl->options = options;
+}
+
+const BinningOptions& CpuBinner::options() const { return mImpl->options; }
+double CpuBinner::lastMs() const { return mImpl->lastMs; }
+int CpuBinner::threadCount() const { return mImpl->resolvedThreads(); }
+
+void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
+                    const TileGrid& grid, TileLists& out)
+{
+    const auto start = std::chrono::steady_clock::now();
+    assert(grid.tileCount() > 0 && grid.tilesX < 32768 && grid.tilesY < 32768);
+    FrameCtx f;
+    f.view = ViewSetup::make(view, proj, glm::vec2(float(grid.width), float(grid.height)));
+    f.grid = grid;
+    f.method = mImpl->options.bounds;
+    f.refine = mImpl->options.refineRows && f.method == BoundsMethod::Sphere;
+    f.depth = std::max(1u, mImpl->options.tileDepth);
+    const glm::mat4& p = f.view.proj;
+    const glm::vec4 r0 = gpu::tl_projRow(p, 0), r1 = gpu::tl_projRow(p, 1), r2 = gpu::tl_projRow(p, 2),
+                    r3 = gpu::tl_projRow(p, 3);
+    const glm::vec4 viewPlanes[6] = {r3 + r2, r3 - r2, r3 + r0, r3 - r0, r3 + r1, r3 - r1};
+    for (int i = 0; i < 6; ++i) {
+        const glm::vec4 w = viewPlanes[i] * f.view.view;  // plane in world space: row vector * view
+        f.worldPlanes[i] = w / glm::length(glm::vec3(w));
+    }
+    growTo(mImpl->lineKq, grid.tilesY + 1);
+    for (uint32_t j = 0; j <= grid.tilesY; ++j)
+        mImpl->lineKq[j] = gpu::tl_screenLineSlope(p, f.view.viewport, float(std::min(j * grid.tileSize, grid.height)));
+    f.lineKq = mImpl->lineKq.data();
+    mImpl->prepareOut(f, out);
+    if (mImpl->options.variant == CpuTilerVariant::Thesis) mImpl->binThesis(lightsWorld, f, out);
+    else mImpl->binFast(lightsWorld, f, out);
+    mImpl->lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace tl::binning

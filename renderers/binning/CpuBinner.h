@@ -1,0 +1,87 @@
+// CpuBinner.h: bins point lights into the screen's tile lists on the CPU (no GL).
+//
+// Lifecycle (like filament's Froxelizer, minus the GPU commit):
+//
+//   CpuBinner binner;                 // thread pool starts lazily, buffers grow on demand
+//   binner.setOptions(opts);          // bounds method, overflow policy, variant, depth, threads
+//   binner.bin(lights, view, proj, grid, lists);   // every frame; no allocation once warm
+//   lists.list(t), lists.dropped[t], binner.lastMs()   // read results (layout: TileGrid.h)
+//
+// Per frame, both variants do the same maths per light (so they give the same lists):
+//
+//   lights[i] (world xyz, r) --view--> centre c --cull (6 planes)--> visibleLights
+//        --bounds method--> pixel rect --> tile rect [tx0..tx1] x [ty0..ty1]
+//        --refineRows (sphere only)--> per tile row ty: x span of the sphere inside that row
+//        --> insert light id i into tiles (tx, ty) of each row, policy decides what is kept
+//
+//   Thesis  one thread, lights in order, for each light a loop over x then y of its tile rect.
+//   Fast    pool of `threads` (the caller is thread 0), one parallel region per frame:
+//             A  lights split in equal chunks: cull + bounds, records stored compacted,
+//                per-chunk count of lights per tile row            | barrier, prefix sums
+//             A2 each chunk writes its light slots into the row lists (rows x ascending ids)
+//             B  rows handed out dynamically; a row owns its tiles, so no atomics: the
+//                lists come out in ascending id whatever the thread count.
+//                Drop skips full tiles with a "next non-full tile" union-find and counts
+//                drops with a difference array, so saturated scenes cost O(lights) per row.
+//             (Unbounded adds a prefix sum over tiles and a fill pass.)
+//
+// Importance of light L for tile T (Importance policy):
+//   coverage of T by L's rect in that row (overlap area / tile area) * r / max(|c|, near).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+
+#include "ScreenBounds.h"
+#include "TileGrid.h"
+
+namespace tl::binning {
+
+enum class CpuTilerVariant {
+    Thesis,  // single-threaded, faithful loop order of the thesis
+    Fast,    // multi-threaded row bands, deterministic
+};
+std::string_view toString(CpuTilerVariant v);  // "thesis", "fast"
+std::optional<CpuTilerVariant> parseCpuTilerVariant(std::string_view s);
+std::span<const std::string_view> cpuTilerVariantNames();
+
+struct BinningOptions {
+    BoundsMethod bounds = BoundsMethod::Sphere;
+    OverflowPolicy overflow = OverflowPolicy::Drop;
+    CpuTilerVariant variant = CpuTilerVariant::Fast;
+    uint32_t tileDepth = 128;  // lights kept per tile (Drop/Importance), >= 1
+    int threads = 0;           // Fast only; 0 = all cores
+    // Sphere method: per tile row, narrow the x range to the sphere's real extent in that row,
+    // so round lights do not fill squares. Exact maths, stays conservative.
+    bool refineRows = true;
+};
+
+class CpuBinner {
+public:
+    CpuBinner();
+    ~CpuBinner();
+    CpuBinner(const CpuBinner&) = delete;
+    CpuBinner& operator=(const CpuBinner&) = delete;
+
+    void setOptions(const BinningOptions& options);
+    const BinningOptions& options() const;
+
+    // Fills `out` (its buffers are reused: keep the same TileLists across frames).
+    void bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
+             const TileGrid& grid, TileLists& out);
+
+    double lastMs() const;       // wall time of the last bin() call
+    int threadCount() const;     // threads the Fast variant uses
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace tl::binning

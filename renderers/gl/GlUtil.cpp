@@ -1,0 +1,142 @@
+#include "GlUtil.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+
+namespace tl::gl {
+namespace {
+std::atomic<int> gLive{0};
+}
+
+int liveGlObjects() { return gLive.load(); }
+
+void label(GLenum identifier, GLuint name, const std::string& text) {
+    if (name) glObjectLabel(identifier, name, GLsizei(text.size()), text.c_str());
+}
+
+DebugGroup::DebugGroup(const char* name) { glPushDebugGroup(GL_DEBUG_SOURCE_APPLICATION, 0, -1, name); }
+DebugGroup::~DebugGroup() { glPopDebugGroup(); }
+
+template <Kind K>
+void Handle<K>::reset() {
+    if (!mId) return;
+    switch (K) {
+        case Kind::Buffer: glDeleteBuffers(1, &mId); break;
+        case Kind::Texture: glDeleteTextures(1, &mId); break;
+        case Kind::Framebuffer: glDeleteFramebuffers(1, &mId); break;
+        case Kind::VertexArray: glDeleteVertexArrays(1, &mId); break;
+        case Kind::Query: glDeleteQueries(1, &mId); break;
+        case Kind::Sampler: glDeleteSamplers(1, &mId); break;
+        case Kind::Renderbuffer: glDeleteRenderbuffers(1, &mId); break;
+    }
+    mId = 0;
+    --gLive;
+}
+
+template class Handle<Kind::Buffer>;
+template class Handle<Kind::Texture>;
+template class Handle<Kind::Framebuffer>;
+template class Handle<Kind::VertexArray>;
+template class Handle<Kind::Query>;
+template class Handle<Kind::Sampler>;
+template class Handle<Kind::Renderbuffer>;
+
+Buffer makeBuffer(const std::string& name, size_t bytes, const void* data, GLbitfield flags) {
+    GLuint id = 0;
+    glCreateBuffers(1, &id);
+    ++gLive;
+    glNamedBufferStorage(id, GLsizeiptr(std::max<size_t>(bytes, 16)), nullptr, flags | GL_DYNAMIC_STORAGE_BIT);
+    if (data && bytes) glNamedBufferSubData(id, 0, GLsizeiptr(bytes), data);
+    label(GL_BUFFER, id, name);
+    return Buffer(id);
+}
+
+Texture makeTexture(GLenum target, const std::string& name) {
+    GLuint id = 0;
+    glCreateTextures(target, 1, &id);
+    ++gLive;
+    label(GL_TEXTURE, id, name);
+    return Texture(id);
+}
+
+Framebuffer makeFramebuffer(const std::string& name) {
+    GLuint id = 0;
+    glCreateFramebuffers(1, &id);
+    ++gLive;
+    label(GL_FRAMEBUFFER, id, name);
+    return Framebuffer(id);
+}
+
+VertexArray makeVertexArray(const std::string& name) {
+    GLuint id = 0;
+    glCreateVertexArrays(1, &id);
+    ++gLive;
+    label(GL_VERTEX_ARRAY, id, name);
+    return VertexArray(id);
+}
+
+Sampler makeSampler(const std::string& name) {
+    GLuint id = 0;
+    glCreateSamplers(1, &id);
+    ++gLive;
+    label(GL_SAMPLER, id, name);
+    return Sampler(id);
+}
+
+void DynamicBuffer::reserve(size_t bytes) {
+    if (bytes <= mCapacity && mBuffer) return;
+    size_t cap = std::max<size_t>({bytes, mCapacity + mCapacity / 2, 256});
+    mBuffer = makeBuffer(mName, cap, nullptr, 0);
+    mCapacity = cap;
+}
+
+size_t DynamicBuffer::upload(const void* data, size_t bytes) {
+    reserve(bytes);
+    if (bytes) {
+        // Orphan-free streaming: invalidate then write; the driver renames storage if in use.
+        glInvalidateBufferSubData(mBuffer.id(), 0, GLsizeiptr(bytes));
+        glNamedBufferSubData(mBuffer.id(), 0, GLsizeiptr(bytes), data);
+    }
+    return bytes;
+}
+
+void GpuTimer::begin(uint64_t frame) {
+    Slot& s = mSlots[mNext];
+    if (s.pending) {  // ring overrun: the GPU is more than RING frames behind; drop the old result
+        s.pending = false;
+    }
+    if (!s.begin) {
+        GLuint q[2];
+        glCreateQueries(GL_TIMESTAMP, 2, q);
+        gLive += 2;
+        s.begin = Query(q[0]);
+        s.end = Query(q[1]);
+    }
+    glQueryCounter(s.begin.id(), GL_TIMESTAMP);
+    s.frame = frame;
+    mOpen = mNext;
+}
+
+void GpuTimer::end() {
+    if (mOpen < 0) return;
+    Slot& s = mSlots[mOpen];
+    glQueryCounter(s.end.id(), GL_TIMESTAMP);
+    s.pending = true;
+    mNext = (mNext + 1) % RING;
+    mOpen = -1;
+}
+
+bool GpuTimer::poll(Slot& s, double& ms) {
+    GLint avail = 0;
+    glGetQueryObjectiv(s.end.id(), GL_QUERY_RESULT_AVAILABLE, &avail);
+    if (!avail) return false;
+    GLuint64 t0 = 0, t1 = 0;
+    glGetQueryObjectui64v(s.begin.id(), GL_QUERY_RESULT, &t0);
+    glGetQueryObjectui64v(s.end.id(), GL_QUERY_RESULT, &t1);
+    ms = double(t1 - t0) * 1e-6;
+    s.pending = false;
+    return true;
+}
+
+}  // namespace tl::gl

@@ -1,0 +1,115 @@
+// GlUtil: small RAII owners for GL objects, KHR_debug labels and debug groups,
+// and GPU timers. Every object we create gets a label, every pass a debug group,
+// so a RenderDoc capture reads like the frame graph in docs/ARCHITECTURE.md.
+#pragma once
+#include <epoxy/gl.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+
+namespace tl::gl {
+
+void label(GLenum identifier, GLuint name, const std::string& text);
+
+// RAII debug group: glPushDebugGroup / glPopDebugGroup.
+class DebugGroup {
+public:
+    explicit DebugGroup(const char* name);
+    ~DebugGroup();
+    DebugGroup(const DebugGroup&) = delete;
+    DebugGroup& operator=(const DebugGroup&) = delete;
+};
+
+// Move-only owner of one GL name. Deleter chosen by Kind.
+enum class Kind { Buffer, Texture, Framebuffer, VertexArray, Query, Sampler, Renderbuffer };
+
+template <Kind K>
+class Handle {
+public:
+    Handle() = default;
+    explicit Handle(GLuint id) : mId(id) {}
+    ~Handle() { reset(); }
+    Handle(Handle&& o) noexcept : mId(std::exchange(o.mId, 0)) {}
+    Handle& operator=(Handle&& o) noexcept { if (this != &o) { reset(); mId = std::exchange(o.mId, 0); } return *this; }
+    Handle(const Handle&) = delete;
+    Handle& operator=(const Handle&) = delete;
+    GLuint id() const { return mId; }
+    explicit operator bool() const { return mId != 0; }
+    void reset();
+
+private:
+    GLuint mId = 0;
+};
+
+using Buffer = Handle<Kind::Buffer>;
+using Texture = Handle<Kind::Texture>;
+using Framebuffer = Handle<Kind::Framebuffer>;
+using VertexArray = Handle<Kind::VertexArray>;
+using Query = Handle<Kind::Query>;
+using Sampler = Handle<Kind::Sampler>;
+using Renderbuffer = Handle<Kind::Renderbuffer>;
+
+Buffer makeBuffer(const std::string& name, size_t bytes, const void* data, GLbitfield flags);
+Texture makeTexture(GLenum target, const std::string& name);
+Framebuffer makeFramebuffer(const std::string& name);
+VertexArray makeVertexArray(const std::string& name);
+Sampler makeSampler(const std::string& name);
+
+// Live-object counter (all Handles): the soak test checks it stays flat.
+int liveGlObjects();
+
+// A growable GPU buffer (immutable storage re-created when too small, uploads via
+// glNamedBufferSubData which drivers pipeline without a stall for fresh ranges).
+class DynamicBuffer {
+public:
+    explicit DynamicBuffer(std::string name = "buffer") : mName(std::move(name)) {}
+    // Makes room for 'bytes' (grows by 1.5x), uploads data. Returns bytes uploaded.
+    size_t upload(const void* data, size_t bytes);
+    void reserve(size_t bytes);
+    GLuint id() const { return mBuffer.id(); }
+    size_t capacity() const { return mCapacity; }
+
+private:
+    std::string mName;
+    Buffer mBuffer;
+    size_t mCapacity = 0;
+};
+
+// GPU timer: a ring of timestamp-query pairs per named pass, read back a few frames
+// late (never waits on the GPU). begin()/end() bracket a pass; latestMs() is the last
+// finished measurement, NaN until one arrives.
+class GpuTimer {
+public:
+    static constexpr int RING = 6;
+    GpuTimer() = default;
+    void begin(uint64_t frame);
+    void end();
+    // Polls finished queries (oldest first) and calls sink(frame, ms) for each.
+    template <class F>
+    void collect(F&& sink) {
+        for (int k = 0; k < RING; ++k) {
+            Slot& s = mSlots[(mNext + k) % RING];
+            if (!s.pending) continue;
+            double ms = 0;
+            if (!poll(s, ms)) break;
+            mLatestMs = ms;
+            mLatestFrame = s.frame;
+            sink(s.frame, ms);
+        }
+    }
+    double latestMs() const { return mLatestMs; }
+    uint64_t frameOfLatest() const { return mLatestFrame; }
+
+private:
+    struct Slot { Query begin, end; bool pending = false; uint64_t frame = 0; };
+    static bool poll(Slot& s, double& ms);
+    std::array<Slot, RING> mSlots;
+    int mNext = 0;
+    int mOpen = -1;
+    double mLatestMs = 0.0 / 0.0;
+    uint64_t mLatestFrame = 0;
+};
+
+}  // namespace tl::gl

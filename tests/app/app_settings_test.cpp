@@ -1,0 +1,62 @@
+// Settings field table: JSON round trip, CLI strings, validation messages, and the
+// renderer choices agreeing with the renderer factory.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "Exporters.h"
+#include "Renderer.h"
+#include "Settings.h"
+
+using namespace tl;
+
+TEST(Settings, JsonRoundTripCoversEveryField) {
+    Settings s;
+    s.tileSize = 32;
+    s.renderer = "forward";
+    s.transparency = false;
+    s.exposure = 2.5f;
+    nlohmann::json j = toJson(s);
+    EXPECT_EQ(j.size(), settingsFields().size());
+    Settings back;
+    ASSERT_EQ(applyJson(back, j), "");
+    EXPECT_TRUE(back == s);
+}
+
+TEST(Settings, ErrorsNameKeyValueAndRange) {
+    Settings s;
+    EXPECT_EQ(setFromString(s, "lights", "-5"), "--lights: -5 is out of range [0, 1000000]");
+    EXPECT_EQ(setFromString(s, "lights", "abc"), "--lights: 'abc' is not an integer");
+    EXPECT_EQ(setFromString(s, "tile_size", "0"), "--tile-size: 0 is out of range [4, 128]");
+    EXPECT_NE(setFromString(s, "renderer", "raytracer").find("unknown value 'raytracer'"), std::string::npos);
+    EXPECT_NE(setFromString(s, "bounds", "box").find("allowed: sphere, aabb-corners, naive-corners"), std::string::npos);
+    EXPECT_EQ(s.lights, Settings{}.lights) << "a refused value must not change the settings";
+    EXPECT_EQ(applyJson(s, nlohmann::json{{"no_such_key", 1}}), "unknown settings key 'no_such_key'");
+    EXPECT_EQ(applyJson(s, nlohmann::json{{"lights", "many"}}), "lights: expected an integer, got \"many\"");
+    Settings m;
+    m.msaa = 3;
+    EXPECT_EQ(validate(m), "msaa: 3 is not one of 1, 2, 4, 8");
+}
+
+TEST(Settings, RendererChoicesMatchFactory) {
+    const SettingsField* f = findField("renderer");
+    ASSERT_NE(f, nullptr);
+    EXPECT_EQ(f->choices, rendererNames());
+}
+
+TEST(Settings, CsvHasRequiredColumnsInOrder) {
+    auto cols = csvColumns();
+    std::vector<std::string> required = {"frame", "renderer", "scene", "lights", "tile_size", "tile_depth", "msaa", "width",
+                                         "height", "cpu_tiling_ms", "upload_ms", "gpu_tiling_ms", "depth_prepass_ms",
+                                         "shading_ms", "gpu_frame_ms", "cpu_frame_ms", "visible_lights", "max_tile_lights",
+                                         "mean_tile_lights", "saturated_tiles", "dropped_refs"};
+    size_t pos = 0;
+    for (const std::string& r : required) {
+        auto it = std::find(cols.begin() + long(pos), cols.end(), r);
+        ASSERT_NE(it, cols.end()) << "missing or out of order: " << r;
+        pos = size_t(it - cols.begin());
+    }
+    // Every csv-flagged settings field is a column.
+    for (const SettingsField& f : settingsFields())
+        if (f.csv) EXPECT_NE(std::find(cols.begin(), cols.end(), f.key), cols.end()) << f.key;
+}

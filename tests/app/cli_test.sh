@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# CLI errors and exit codes: every bad input exits 2 with one clear line on stderr.
+set -u
+BIN="$1"
+fail=0
+expect() {  # expect CODE "substring" args...
+  local code="$1" msg="$2"; shift 2
+  local err out rc
+  err=$("$BIN" --headless "$@" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" != "$code" ] || ! grep -qF -- "$msg" <<<"$err"; then
+    echo "FAIL: tilelab $* -> rc=$rc (want $code), stderr: $err (want: $msg)"; fail=1
+  else
+    echo "ok: $* -> $rc: $(grep -F -- "$msg" <<<"$err" | head -1)"
+  fi
+}
+tmp=$(mktemp -d)
+expect 2 "unknown value 'raytracer'" --renderer raytracer
+expect 2 "cannot open '$tmp/missing.gltf'" --scene "$tmp/missing.gltf"
+expect 2 "--lights: -1 is out of range [0, 1000000]" --lights -1
+expect 2 "--lights: 'many' is not an integer" --lights many
+expect 2 "--tile-size: 1000 is out of range [4, 128]" --tile-size 1000
+expect 2 "--width: 0 is out of range [16, 16384]" --width 0
+expect 2 "msaa: 3 is not one of 1, 2, 4, 8" --msaa 3
+expect 2 "The following argument was not expected: --bogus" --bogus
+echo "not a model" > "$tmp/bad.gltf"
+expect 2 "bad.gltf" --scene "$tmp/bad.gltf"
+mkdir "$tmp/dir.gltf"
+expect 2 "dir.gltf" --scene "$tmp/dir.gltf"
+echo '{"lights": "x"}' > "$tmp/s.json"
+expect 2 "lights: expected an integer" --settings "$tmp/s.json"
+echo '{"lights": ' > "$tmp/s2.json"
+expect 2 "JSON syntax error" --settings "$tmp/s2.json"
+expect 2 "cannot open settings file" --settings "$tmp/none.json"
+expect 2 "cannot write" --scene atrium --lights 4 --width 32 --height 32 --screenshot /nonexistent-dir/a.png
+# --help works and lists the settings flags
+"$BIN" --help | grep -q -- "--tile-depth" || { echo "FAIL: --help lacks --tile-depth"; fail=1; }
+rm -rf "$tmp"
+exit $fail

@@ -1,0 +1,156 @@
+// bench_binning: the CPU binner at 1920x1080 on two scenes like the thesis's.
+//   courtyard  enclosed: lights in a 40 x 15 x 20 m box just in front of the camera (Sponza-like),
+//              radius 1..3 m, tile depth 255 (the thesis's Sponza setting)
+//   landscape  open: lights 0.5..3 m above a 400 x 400 m terrain, camera 15 m up looking over it,
+//              radius 2..8 m, tile depth 128 (the thesis's Grass setting)
+// Names: bin/<scene>/<variant>/<bounds>/<policy>/S<tile>/L<lights>[/T<threads>]
+// Counters: items_per_second = lights binned per second; inserts = light-tile pairs handled
+// (stored + dropped) per second; refs_per_tile, visible, saturated = per-frame values.
+// Real time is reported (the fast variant runs on several threads).
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "CpuBinner.h"
+
+using namespace tl::binning;
+
+namespace {
+
+enum class SceneKind { Courtyard, Landscape };
+
+struct BenchScene {
+    glm::mat4 view, proj;
+    std::vector<glm::vec4> lights;
+    uint32_t depth;
+};
+
+const BenchScene& scene(SceneKind kind, uint32_t count)
+{
+    static std::map<std::pair<int, uint32_t>, BenchScene> cache;
+    auto it = cache.find({int(kind), count});
+    if (it != cache.end()) return it->second;
+    BenchScene s;
+    std::mt19937 rng(1234 + count);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const float aspect = 1920.0f / 1080.0f;
+    s.lights.reserve(count);
+    if (kind == SceneKind::Courtyard) {
+        s.view = glm::lookAt(glm::vec3(0, 2, 0), glm::vec3(0, 5, -15), glm::vec3(0, 1, 0));
+        s.proj = glm::perspective(glm::radians(60.0f), aspect, 0.1f, 200.0f);
+        for (uint32_t i = 0; i < count; ++i)
+            s.lights.emplace_back(-20.0f + 40.0f * u(rng), 15.0f * u(rng), -25.0f + 20.0f * u(rng), 1.0f + 2.0f * u(rng));
+        s.depth = 255;
+    } else {
+        s.view = glm::lookAt(glm::vec3(0, 15, 20), glm::vec3(0, 0, -150), glm::vec3(0, 1, 0));
+        s.proj = glm::perspective(glm::radians(60.0f), aspect, 0.1f, 1000.0f);
+        for (uint32_t i = 0; i < count; ++i)
+            s.lights.emplace_back(-200.0f + 400.0f * u(rng), 0.5f + 2.5f * u(rng), -400.0f * u(rng), 2.0f + 6.0f * u(rng));
+        s.depth = 128;
+    }
+    return cache.emplace(std::pair{int(kind), count}, std::move(s)).first->second;
+}
+
+struct Case {
+    SceneKind kind;
+    CpuTilerVariant variant;
+    BoundsMethod bounds;
+    bool refine;
+    OverflowPolicy policy;
+    uint32_t tile;
+    uint32_t lights;
+    int threads;  // 0 = all cores
+};
+
+void runCase(benchmark::State& state, Case c)
+{
+    const BenchScene& s = scene(c.kind, c.lights);
+    const TileGrid grid = TileGrid::make(1920, 1080, c.tile);
+    CpuBinner binner;
+    BinningOptions o;
+    o.bounds = c.bounds;
+    o.refineRows = c.refine;
+    o.overflow = c.policy;
+    o.variant = c.variant;
+    o.tileDepth = s.depth;
+    o.threads = c.threads;
+    binner.setOptions(o);
+    TileLists lists;
+    binner.bin(s.lights, s.view, s.proj, grid, lists);  // warm-up: buffers, thread pool
+    for (auto _ : state) {
+        binner.bin(s.lights, s.view, s.proj, grid, lists);
+        benchmark::DoNotOptimize(lists.count.data());
+        benchmark::ClobberMemory();
+    }
+    const double inserts = double(lists.totalRefs() + lists.droppedRefs());
+    state.SetItemsProcessed(int64_t(state.iterations()) * c.lights);
+    state.counters["inserts"] = benchmark::Counter(inserts, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["refs_per_tile"] = lists.meanCount();
+    state.counters["visible"] = lists.visibleLights;
+    state.counters["saturated"] = lists.saturatedTiles();
+}
+
+std::string caseName(const Case& c)
+{
+    std::string n = "bin/";
+    n += c.kind == SceneKind::Courtyard ? "courtyard/" : "landscape/";
+    n += std::string(toString(c.variant)) + "/" + std::string(toString(c.bounds));
+    if (c.bounds == BoundsMethod::Sphere && c.refine) n += "+rows";
+    n += "/" + std::string(toString(c.policy)) + "/S" + std::to_string(c.tile) + "/L" + std::to_string(c.lights);
+    if (c.threads) n += "/T" + std::to_string(c.threads);
+    return n;
+}
+
+void add(const Case& c)
+{
+    benchmark::RegisterBenchmark(caseName(c).c_str(), runCase, c)->UseRealTime()->Unit(benchmark::kMicrosecond);
+}
+
+// Cost of starting and joining one std::jthread: what a thread-per-call design would pay.
+void jthreadSpawnJoin(benchmark::State& state)
+{
+    for (auto _ : state) {
+        std::jthread t([] { benchmark::ClobberMemory(); });
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    const auto fast = CpuTilerVariant::Fast, thesis = CpuTilerVariant::Thesis;
+    const auto sphere = BoundsMethod::Sphere;
+    const auto drop = OverflowPolicy::Drop;
+    for (SceneKind k : {SceneKind::Courtyard, SceneKind::Landscape}) {
+        // Main grid: both variants, exact bounds with row refinement, the thesis's Drop policy.
+        for (uint32_t lights : {16u, 128u, 1024u, 2000u, 10000u, 100000u, 1000000u})
+            for (uint32_t tile : {8u, 16u, 32u, 64u})
+                for (auto v : {thesis, fast}) add({k, v, sphere, true, drop, tile, lights, 0});
+        // Bound methods and policies at 16 px.
+        for (uint32_t lights : {2000u, 100000u}) {
+            for (auto v : {thesis, fast}) {
+                add({k, v, sphere, false, drop, 16, lights, 0});
+                add({k, v, BoundsMethod::AabbCorners, false, drop, 16, lights, 0});
+                add({k, v, BoundsMethod::NaiveCorners, false, drop, 16, lights, 0});
+            }
+            add({k, fast, sphere, true, OverflowPolicy::Importance, 16, lights, 0});
+            add({k, fast, sphere, true, OverflowPolicy::Unbounded, 16, lights, 0});
+            for (int threads : {1, 2}) add({k, fast, sphere, true, drop, 16, lights, threads});
+        }
+        add({k, fast, sphere, true, drop, 16, 256, 1});  // pool dispatch cost: compare with T2
+        add({k, fast, sphere, true, drop, 16, 256, 2});
+    }
+    benchmark::RegisterBenchmark("thread/jthread_spawn_join", jthreadSpawnJoin)->Unit(benchmark::kMicrosecond);
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

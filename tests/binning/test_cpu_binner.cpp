@@ -1,0 +1,351 @@
+// Tests of CpuBinner against the brute-force reference (BinningTestUtil.h), and of its policies,
+// variants and determinism.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numeric>
+#include <set>
+
+#include "BinningTestUtil.h"
+#include "CpuBinner.h"
+
+using namespace tl::binning;
+using tl::binning::test::Scene;
+
+namespace {
+
+struct Config {
+    BoundsMethod bounds;
+    bool refine;
+    const char* name;
+};
+const Config CONFIGS[] = {{BoundsMethod::Sphere, true, "sphere+rows"},
+                          {BoundsMethod::Sphere, false, "sphere"},
+                          {BoundsMethod::AabbCorners, false, "aabb-corners"},
+                          {BoundsMethod::NaiveCorners, false, "naive-corners"}};
+
+TileLists binScene(const Scene& s, const TileGrid& g, BinningOptions o)
+{
+    CpuBinner b;
+    b.setOptions(o);
+    TileLists out;
+    b.bin(s.lights, s.view, s.proj, g, out);
+    return out;
+}
+
+BinningOptions opts(BoundsMethod m, OverflowPolicy p, CpuTilerVariant v, uint32_t depth = 128, bool refine = true,
+                    int threads = 0)
+{
+    BinningOptions o;
+    o.bounds = m;
+    o.overflow = p;
+    o.variant = v;
+    o.tileDepth = depth;
+    o.refineRows = refine;
+    o.threads = threads;
+    return o;
+}
+
+// A light straddling the near plane (its AABB straddles w = 0) without holding the eye: the
+// naive corners flip and cut the rect short of the right edge of the screen.
+Scene nearPlaneScene(const TileGrid& g)
+{
+    Scene s;
+    s.proj = test::makeProj(90.0f, g);
+    s.lights = {glm::vec4(1.05f, 0.0f, -0.95f, 1.0f)};
+    return s;
+}
+
+}  // namespace
+
+TEST(CpuBinnerReference, RandomScenesNoMissingLights)
+{
+    for (uint32_t tileSize : {16u, 7u}) {
+        const TileGrid g = TileGrid::make(1000, 563, tileSize);
+        uint64_t loose[4] = {}, refs = 0, naiveMissing = 0;
+        for (uint32_t seed = 1; seed <= 12; ++seed) {
+            const Scene s = test::randomScene(seed * 977 + tileSize, g);
+            const test::Reference ref = test::buildReference(s, g);
+            for (int k = 0; k < 4; ++k) {
+                const Config& c = CONFIGS[k];
+                for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+                    const TileLists l = binScene(s, g, opts(c.bounds, OverflowPolicy::Unbounded, v, 128, c.refine));
+                    const test::Comparison cmp = test::compare(ref, l);
+                    if (c.bounds == BoundsMethod::NaiveCorners) {
+                        naiveMissing += cmp.missing;
+                    } else {
+                        EXPECT_EQ(cmp.missing, 0u) << c.name << " S=" << tileSize << " seed " << seed;
+                    }
+                    if (v == CpuTilerVariant::Fast) {
+                        loose[k] += cmp.loose;
+                        if (k == 0) refs += cmp.refs;
+                    }
+                }
+            }
+        }
+        std::printf("[ reference ] S=%u, 12 scenes, %llu touching light-tile pairs; loose entries:", tileSize,
+                    (unsigned long long)refs);
+        for (int k = 0; k < 4; ++k) std::printf(" %s %llu (%.1f%%)", CONFIGS[k].name, (unsigned long long)loose[k],
+                                                100.0 * double(loose[k]) / double(std::max<uint64_t>(refs, 1)));
+        std::printf("; naive-corners missing %llu\n", (unsigned long long)naiveMissing);
+        EXPECT_LT(loose[0], loose[1]);  // the row refinement removes loose tiles
+        EXPECT_LT(loose[1], loose[2]);  // the exact rect beats the AABB corners
+    }
+}
+
+TEST(CpuBinnerReference, NaiveCornersLoseTheNearPlaneLight)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const Scene s = nearPlaneScene(g);
+    const test::Reference ref = test::buildReference(s, g);
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        const auto naive = test::compare(ref, binScene(s, g, opts(BoundsMethod::NaiveCorners, OverflowPolicy::Unbounded, v)));
+        EXPECT_GT(naive.missing, 50u) << "naive-corners was expected to lose the light in many tiles";
+        for (const Config& c : CONFIGS) {
+            if (c.bounds == BoundsMethod::NaiveCorners) continue;
+            const auto cmp = test::compare(ref, binScene(s, g, opts(c.bounds, OverflowPolicy::Unbounded, v, 128, c.refine)));
+            EXPECT_EQ(cmp.missing, 0u) << c.name;
+            EXPECT_GT(cmp.refs, 100u);
+        }
+    }
+}
+
+TEST(CpuBinnerReference, CameraInsideLightAndLightsBehind)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 7);
+    Scene s;
+    s.view = glm::lookAt(glm::vec3(2, 1, 3), glm::vec3(2, 1, -10), glm::vec3(0, 1, 0));
+    s.proj = test::makeProj(60.0f, g);
+    s.lights = {glm::vec4(2.5f, 1.2f, 3.5f, 0.5f),    // behind the camera
+                glm::vec4(2.0f, 1.0f, 10.0f, 3.0f),   // behind, big
+                glm::vec4(2.3f, 0.8f, 3.2f, 2.0f)};   // holds the eye
+    const test::Reference ref = test::buildReference(s, g);
+    for (const Config& c : CONFIGS) {
+        for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+            const TileLists l = binScene(s, g, opts(c.bounds, OverflowPolicy::Unbounded, v, 128, c.refine));
+            EXPECT_EQ(l.visibleLights, 1u) << c.name;
+            if (c.bounds == BoundsMethod::NaiveCorners) continue;
+            EXPECT_EQ(test::compare(ref, l).missing, 0u) << c.name;
+            for (uint32_t t = 0; t < g.tileCount(); ++t) ASSERT_EQ(l.list(t).size(), 1u) << c.name << " tile " << t;
+            EXPECT_EQ(l.list(0)[0], 2u);
+        }
+    }
+}
+
+TEST(CpuBinnerReference, ZeroLights)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    Scene s;
+    s.proj = test::makeProj(60.0f, g);
+    for (auto p : {OverflowPolicy::Drop, OverflowPolicy::Importance, OverflowPolicy::Unbounded}) {
+        for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+            const TileLists l = binScene(s, g, opts(BoundsMethod::Sphere, p, v));
+            EXPECT_EQ(l.visibleLights, 0u);
+            EXPECT_EQ(l.totalRefs(), 0u);
+            EXPECT_EQ(l.droppedRefs(), 0u);
+            EXPECT_EQ(l.count.size(), g.tileCount());
+            EXPECT_EQ(l.maxCount(), 0u);
+        }
+    }
+}
+
+TEST(CpuBinnerReference, HundredThousandLightsInOneTile)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    Scene s;
+    s.proj = test::makeProj(60.0f, g);
+    // Tile (20, 10): pixels [320,336) x [160,176). Unproject its centre ray at depth 10.
+    const glm::mat4 inv = glm::inverse(s.proj);
+    const glm::vec4 ndc((328.0f / 1000.0f) * 2 - 1, (168.0f / 563.0f) * 2 - 1, 0.0f, 1.0f);
+    glm::vec4 dir = inv * ndc;
+    const glm::vec3 ray = glm::normalize(glm::vec3(dir) / dir.w);
+    const uint32_t n = 100000, tile = g.index(20, 10);
+    for (uint32_t i = 0; i < n; ++i) s.lights.emplace_back(ray * (10.0f + 0.0001f * float(i % 100)), 0.01f);
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        const TileLists drop = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, v, 128));
+        EXPECT_EQ(drop.visibleLights, n);
+        EXPECT_EQ(drop.count[tile], 128u);
+        EXPECT_EQ(drop.dropped[tile], n - 128);
+        EXPECT_EQ(drop.totalRefs(), 128u);
+        EXPECT_EQ(drop.saturatedTiles(), 1u);
+        EXPECT_EQ(drop.overflowedTiles(), 1u);
+        for (uint32_t k = 0; k < 128; ++k) ASSERT_EQ(drop.list(tile)[k], k);
+        const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, v));
+        EXPECT_EQ(all.count[tile], n);
+        EXPECT_EQ(all.totalRefs(), n);
+        EXPECT_EQ(all.droppedRefs(), 0u);
+        const auto list = all.list(tile);
+        for (uint32_t k = 0; k < n; ++k) ASSERT_EQ(list[k], k);
+    }
+}
+
+TEST(CpuBinnerPolicies, TileDepthOneKeepsLowestId)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 7);
+    const Scene s = test::randomScene(5, g);
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, v));
+        const TileLists one = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, v, 1));
+        ASSERT_EQ(one.indices.size(), g.tileCount());
+        for (uint32_t t = 0; t < g.tileCount(); ++t) {
+            ASSERT_EQ(one.count[t], std::min(all.count[t], 1u));
+            ASSERT_EQ(one.dropped[t], all.count[t] - one.count[t]);
+            if (all.count[t]) {
+                ASSERT_EQ(one.list(t)[0], all.list(t)[0]);
+            }
+        }
+        EXPECT_GT(one.droppedRefs(), 0u);
+    }
+}
+
+TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const Scene s = test::randomScene(21, g, 400);
+    const uint32_t depth = 6, GUARD = 0xDEADBEEFu;
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, v));
+        CpuBinner b;
+        b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, v, depth));
+        TileLists l;
+        b.bin(s.lights, s.view, s.proj, g, l);
+        // Poison every slot, rebin into the same buffers: only [offset, offset+count) may change.
+        std::fill(l.indices.begin(), l.indices.end(), GUARD);
+        const uint32_t* data = l.indices.data();
+        b.bin(s.lights, s.view, s.proj, g, l);
+        EXPECT_EQ(l.indices.data(), data) << "buffer reallocated";
+        ASSERT_EQ(l.indices.size(), size_t(g.tileCount()) * depth);
+        uint32_t overflowed = 0;
+        for (uint32_t t = 0; t < g.tileCount(); ++t) {
+            ASSERT_EQ(l.offset[t], t * depth);
+            ASSERT_LE(l.count[t], depth);
+            ASSERT_EQ(l.count[t], std::min(all.count[t], depth));
+            ASSERT_EQ(l.dropped[t], all.count[t] - l.count[t]);
+            overflowed += l.dropped[t] > 0;
+            for (uint32_t k = 0; k < depth; ++k) {
+                const uint32_t got = l.indices[t * depth + k];
+                if (k < l.count[t]) {
+                    ASSERT_EQ(got, all.list(t)[k]);
+                } else {
+                    ASSERT_EQ(got, GUARD) << "slot past count written, tile " << t;
+                }
+            }
+        }
+        EXPECT_GT(overflowed, 10u);
+        EXPECT_EQ(l.overflowedTiles(), overflowed);
+        EXPECT_GE(l.saturatedTiles(), overflowed);
+        EXPECT_EQ(l.droppedRefs() + l.totalRefs(), all.totalRefs());
+    }
+}
+
+TEST(CpuBinnerPolicies, UnboundedNeverDrops)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const Scene s = test::randomScene(3, g, 400);
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        const TileLists l = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, v, 2));
+        EXPECT_EQ(l.droppedRefs(), 0u);
+        EXPECT_EQ(l.saturatedTiles(), 0u);
+        EXPECT_GT(l.maxCount(), 2u);
+        EXPECT_EQ(l.indices.size(), l.totalRefs());
+        uint32_t expect = 0;
+        for (uint32_t t = 0; t < g.tileCount(); ++t) {
+            ASSERT_EQ(l.offset[t], expect);
+            expect += l.count[t];
+            const auto list = l.list(t);
+            ASSERT_TRUE(std::is_sorted(list.begin(), list.end()));
+        }
+    }
+}
+
+TEST(CpuBinnerPolicies, ImportanceKeepsBiggestContributors)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 32);
+    Scene s;
+    s.proj = test::makeProj(60.0f, g);
+    // 16 small, far lights first (low ids), then 4 big near ones, all over the screen centre.
+    for (int i = 0; i < 16; ++i) s.lights.emplace_back(0.05f * float(i - 8), 0.0f, -40.0f, 0.5f);
+    for (int i = 0; i < 4; ++i) s.lights.emplace_back(0.1f * float(i), 0.0f, -6.0f, 2.0f);
+    const uint32_t tile = g.index(500 / 32, 281 / 32);  // holds the screen centre
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        const TileLists imp = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Importance, v, 4));
+        const TileLists drop = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, v, 4));
+        ASSERT_EQ(imp.count[tile], 4u);
+        EXPECT_EQ(imp.dropped[tile], 16u);
+        const auto kept = imp.list(tile);
+        EXPECT_EQ(std::vector<uint32_t>(kept.begin(), kept.end()), (std::vector<uint32_t>{16, 17, 18, 19}));
+        const auto first = drop.list(tile);
+        EXPECT_EQ(std::vector<uint32_t>(first.begin(), first.end()), (std::vector<uint32_t>{0, 1, 2, 3}));
+    }
+    // On random scenes the kept sets are subsets of the candidates, ascending, as many as fit.
+    const TileGrid g2 = TileGrid::make(1000, 563, 16);
+    const Scene r = test::randomScene(9, g2, 400);
+    const TileLists all = binScene(r, g2, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, CpuTilerVariant::Fast));
+    const TileLists imp = binScene(r, g2, opts(BoundsMethod::Sphere, OverflowPolicy::Importance, CpuTilerVariant::Fast, 5));
+    for (uint32_t t = 0; t < g2.tileCount(); ++t) {
+        const auto a = all.list(t), k = imp.list(t);
+        ASSERT_EQ(k.size(), std::min<size_t>(a.size(), 5));
+        ASSERT_EQ(imp.dropped[t], a.size() - k.size());
+        ASSERT_TRUE(std::is_sorted(k.begin(), k.end()));
+        ASSERT_TRUE(std::includes(a.begin(), a.end(), k.begin(), k.end()));
+    }
+}
+
+TEST(CpuBinnerDeterminism, ThesisAndFastGiveTheSameLists)
+{
+    for (uint32_t tileSize : {16u, 7u}) {
+        const TileGrid g = TileGrid::make(1000, 563, tileSize);
+        for (uint32_t seed = 1; seed <= 6; ++seed) {
+            const Scene s = test::randomScene(seed * 31, g, 600);
+            for (const Config& c : CONFIGS) {
+                for (auto p : {OverflowPolicy::Drop, OverflowPolicy::Importance, OverflowPolicy::Unbounded}) {
+                    const TileLists a = binScene(s, g, opts(c.bounds, p, CpuTilerVariant::Thesis, 8, c.refine));
+                    const TileLists b = binScene(s, g, opts(c.bounds, p, CpuTilerVariant::Fast, 8, c.refine));
+                    ASSERT_TRUE(test::sameLists(a, b)) << c.name << " " << toString(p) << " seed " << seed;
+                }
+            }
+        }
+    }
+}
+
+TEST(CpuBinnerDeterminism, FastIdenticalAcrossThreadCounts)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    for (uint32_t seed = 1; seed <= 4; ++seed) {
+        const Scene s = test::randomScene(seed * 101, g, 3000);  // above the single-thread cut-off
+        for (auto p : {OverflowPolicy::Drop, OverflowPolicy::Importance, OverflowPolicy::Unbounded}) {
+            CpuBinner b;
+            TileLists first;
+            for (int threads : {1, 2, 3, 8}) {
+                b.setOptions(opts(BoundsMethod::Sphere, p, CpuTilerVariant::Fast, 16, true, threads));
+                TileLists l;
+                for (int frame = 0; frame < 2; ++frame) b.bin(s.lights, s.view, s.proj, g, l);  // reused pool
+                EXPECT_EQ(b.threadCount(), threads);
+                if (threads == 1) {
+                    first = l;
+                    continue;
+                }
+                ASSERT_TRUE(test::sameLists(first, l)) << toString(p) << " threads " << threads;
+            }
+        }
+    }
+}
+
+TEST(CpuBinner, BuffersReusedAcrossFrames)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    Scene s = test::randomScene(77, g, 2000);
+    for (auto p : {OverflowPolicy::Drop, OverflowPolicy::Unbounded}) {
+        CpuBinner b;
+        b.setOptions(opts(BoundsMethod::Sphere, p, CpuTilerVariant::Fast, 32));
+        TileLists l;
+        b.bin(s.lights, s.view, s.proj, g, l);
+        b.bin(s.lights, s.view, s.proj, g, l);
+        const uint32_t* indices = l.indices.data();
+        const uint32_t* counts = l.count.data();
+        for (int frame = 0; frame < 5; ++frame) b.bin(s.lights, s.view, s.proj, g, l);
+        EXPECT_EQ(l.indices.data(), indices);
+        EXPECT_EQ(l.count.data(), counts);
+        EXPECT_GE(b.lastMs(), 0.0);
+    }
+}

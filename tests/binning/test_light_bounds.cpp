@@ -1,0 +1,223 @@
+// Tests of shaders/shared/light_bounds.h (compiled as C++) and ScreenBounds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "BinningTestUtil.h"
+#include "CpuBinner.h"
+#include "ScreenBounds.h"
+#include "light_bounds.h"
+
+using namespace tl::binning;
+namespace gpu = tl::gpu;
+
+namespace {
+
+const TileGrid GRID = TileGrid::make(1000, 563, 16);
+const glm::vec2 VP(1000.0f, 563.0f);
+
+glm::vec2 projectToPixels(const glm::mat4& proj, const glm::vec3& p)
+{
+    const glm::vec4 c = proj * glm::vec4(p, 1.0f);
+    return {(c.x / c.w * 0.5f + 0.5f) * VP.x, (c.y / c.w * 0.5f + 0.5f) * VP.y};
+}
+
+// Bounding box of dense samples of the near-clipped sphere's boundary: surface points with
+// d >= near, plus the circle where it meets the near plane. Unclipped to the viewport.
+glm::vec4 sampledBounds(const glm::vec3& c, float r, const glm::mat4& proj, float nearZ, int n = 40000)
+{
+    glm::vec4 box(1e30f, 1e30f, -1e30f, -1e30f);
+    auto add = [&](const glm::vec3& p) {
+        const glm::vec2 q = projectToPixels(proj, p);
+        box = glm::vec4(glm::min(glm::vec2(box), q), glm::max(glm::vec2(box.z, box.w), q));
+    };
+    const float golden = 3.14159265f * (3.0f - std::sqrt(5.0f));
+    for (int i = 0; i < n; ++i) {
+        const float y = 1.0f - 2.0f * (float(i) + 0.5f) / float(n);
+        const float rad = std::sqrt(1.0f - y * y);
+        const glm::vec3 p = c + r * glm::vec3(std::cos(golden * i) * rad, y, std::sin(golden * i) * rad);
+        if (-p.z >= nearZ) add(p);
+    }
+    const float h = -nearZ - c.z;  // near plane z = -near, offset from centre
+    if (std::abs(h) < r) {
+        const float rho = std::sqrt(r * r - h * h);
+        for (int i = 0; i < 4096; ++i) {
+            const float a = 6.2831853f * float(i) / 4096.0f;
+            add(glm::vec3(c.x + rho * std::cos(a), c.y + rho * std::sin(a), -nearZ));
+        }
+    }
+    return box;
+}
+
+}  // namespace
+
+TEST(LightBounds, NearFarFromProjection)
+{
+    const glm::vec2 nf = gpu::tl_projNearFar(glm::perspective(1.0f, 1.7f, 0.25f, 345.0f));
+    EXPECT_NEAR(nf.x, 0.25f, 1e-5f);
+    EXPECT_NEAR(nf.y, 345.0f, 0.05f);
+}
+
+TEST(LightBounds, SphereRectMatchesDenseSamples)
+{
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    const float nearZ = 0.1f;
+    const glm::mat4 proj = test::makeProj(60.0f, GRID, nearZ);
+    int checked = 0, clippedByNear = 0;
+    for (int i = 0; i < 400; ++i) {
+        const glm::vec3 c(u(rng) * 10.0f, u(rng) * 6.0f, -1.0f - (u(rng) + 1.0f) * 10.0f);
+        const float r = 0.1f + (u(rng) + 1.0f) * 2.5f;
+        const glm::vec4 rect = gpu::tl_boundsSphere(c, r, proj, VP);
+        const glm::vec4 s = gpu::tl_clipRectToViewport(sampledBounds(c, r, proj, nearZ), VP);
+        if (gpu::tl_rectIsEmpty(s)) continue;  // nothing of it on screen
+        ASSERT_FALSE(gpu::tl_rectIsEmpty(rect)) << "sphere " << i;
+        ++checked;
+        clippedByNear += (-c.z - r < nearZ);
+        // Contains every sample, and is tight (sampling misses < 1 px of the true extreme).
+        EXPECT_LE(rect.x, s.x + 1e-2f);
+        EXPECT_LE(rect.y, s.y + 1e-2f);
+        EXPECT_GE(rect.z, s.z - 1e-2f);
+        EXPECT_GE(rect.w, s.w - 1e-2f);
+        EXPECT_GE(rect.x, s.x - 1.0f);
+        EXPECT_GE(rect.y, s.y - 1.0f);
+        EXPECT_LE(rect.z, s.z + 1.0f);
+        EXPECT_LE(rect.w, s.w + 1.0f);
+    }
+    EXPECT_GT(checked, 300);
+    EXPECT_GT(clippedByNear, 5);
+}
+
+TEST(LightBounds, SphereEmptyCasesAndCameraInside)
+{
+    const glm::mat4 proj = test::makeProj(60.0f, GRID, 0.5f, 100.0f);
+    // Behind the camera, between the eye and the near plane, beyond far, off to the side.
+    EXPECT_TRUE(gpu::tl_rectIsEmpty(gpu::tl_boundsSphere({0, 0, 5}, 1.0f, proj, VP)));
+    EXPECT_TRUE(gpu::tl_rectIsEmpty(gpu::tl_boundsSphere({0, 0, -0.2f}, 0.25f, proj, VP)));
+    EXPECT_TRUE(gpu::tl_rectIsEmpty(gpu::tl_boundsSphere({0, 0, -110}, 5.0f, proj, VP)));
+    EXPECT_TRUE(gpu::tl_rectIsEmpty(gpu::tl_boundsSphere({100, 0, -10}, 5.0f, proj, VP)));
+    // Camera inside the light: full screen. Light crossing the near plane: non-empty.
+    const glm::vec4 full = gpu::tl_boundsSphere({0.3f, -0.2f, 0.4f}, 2.0f, proj, VP);
+    EXPECT_EQ(full, gpu::tl_fullRect(VP));
+    EXPECT_FALSE(gpu::tl_rectIsEmpty(gpu::tl_boundsSphere({0.5f, 0, 0}, 0.8f, proj, VP)));
+}
+
+TEST(LightBounds, CornerMethodsNearPlane)
+{
+    // fov 90: a light whose AABB straddles w = 0 but does not hold the eye.
+    const glm::mat4 proj = test::makeProj(90.0f, GRID);
+    const glm::vec3 c(1.05f, 0.0f, -0.95f);
+    const float r = 1.0f;
+    const glm::vec4 exact = gpu::tl_boundsSphere(c, r, proj, VP);
+    const glm::vec4 safe = gpu::tl_boundsAabbCorners(c, r, proj, VP);  // view = identity
+    const glm::vec4 naive = gpu::tl_boundsNaiveCorners(c, r, proj, VP);
+    ASSERT_FALSE(gpu::tl_rectIsEmpty(exact));
+    EXPECT_EQ(safe, gpu::tl_fullRect(VP));
+    EXPECT_FLOAT_EQ(exact.z, VP.x);  // reaches the right edge ...
+    ASSERT_FALSE(gpu::tl_rectIsEmpty(naive));
+    EXPECT_LT(naive.z, 0.9f * VP.x);  // ... the naive corners stop well short of it
+    // In front of the eye the corner methods agree and contain the exact rect.
+    const glm::vec3 c2(1.0f, 0.5f, -8.0f);
+    const glm::vec4 e2 = gpu::tl_boundsSphere(c2, 1.5f, proj, VP);
+    const glm::vec4 s2 = gpu::tl_boundsAabbCorners(c2, 1.5f, proj, VP);
+    EXPECT_EQ(s2, gpu::tl_boundsNaiveCorners(c2, 1.5f, proj, VP));
+    EXPECT_LE(s2.x, e2.x);
+    EXPECT_LE(s2.y, e2.y);
+    EXPECT_GE(s2.z, e2.z);
+    EXPECT_GE(s2.w, e2.w);
+    EXPECT_GT((s2.z - s2.x) * (s2.w - s2.y), 1.2f * (e2.z - e2.x) * (e2.w - e2.y));
+    // Box entirely in front of the near plane: empty.
+    EXPECT_TRUE(gpu::tl_rectIsEmpty(gpu::tl_boundsAabbCorners({0, 0, 0.5f}, 0.2f, proj, VP)));
+}
+
+TEST(LightBounds, PixelRectToTiles)
+{
+    const uint32_t s = 16, nx = GRID.tilesX, ny = GRID.tilesY;  // 63 x 36, last column 8 px
+    EXPECT_EQ(gpu::tl_pixelRectToTiles({0, 0, 16, 16}, s, nx, ny), glm::ivec4(0, 0, 0, 0));
+    EXPECT_EQ(gpu::tl_pixelRectToTiles({15.9f, 0, 16.1f, 16}, s, nx, ny), glm::ivec4(0, 0, 1, 0));
+    EXPECT_EQ(gpu::tl_pixelRectToTiles({16, 32, 48, 33}, s, nx, ny), glm::ivec4(1, 2, 2, 2));
+    EXPECT_EQ(gpu::tl_pixelRectToTiles({-50, -50, 5000, 5000}, s, nx, ny), glm::ivec4(0, 0, nx - 1, ny - 1));
+    EXPECT_EQ(gpu::tl_pixelRectToTiles({990, 560, 1000, 563}, s, nx, ny), glm::ivec4(61, 35, 62, 35));
+    const auto empty = [](glm::ivec4 t) { return t.x > t.z || t.y > t.w; };
+    EXPECT_TRUE(empty(gpu::tl_pixelRectToTiles(gpu::tl_emptyRect(), s, nx, ny)));
+    EXPECT_TRUE(empty(gpu::tl_pixelRectToTiles({-30, 0, -1, 10}, s, nx, ny)));
+    EXPECT_TRUE(empty(gpu::tl_pixelRectToTiles({2000, 0, 2100, 10}, s, nx, ny)));
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_TRUE(empty(gpu::tl_pixelRectToTiles({nan, 0, 10, 10}, s, nx, ny)));
+}
+
+TEST(LightBounds, TileRectsAreRealPixels)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 7);
+    EXPECT_EQ(g.tilesX, 143u);
+    EXPECT_EQ(g.tilesY, 81u);
+    EXPECT_EQ(g.tilePixelRect(142, 80), glm::vec4(994, 560, 1000, 563));
+    EXPECT_EQ(gpu::tl_tilePixelRect(142, 80, 7, VP), g.tilePixelRect(142, 80));
+}
+
+TEST(LightBounds, RowSpanContainsSamplesInBand)
+{
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    const float nearZ = 0.1f;
+    const glm::mat4 proj = test::makeProj(70.0f, GRID, nearZ);
+    int narrowed = 0;
+    for (int i = 0; i < 150; ++i) {
+        const glm::vec3 c(u(rng) * 6.0f, u(rng) * 4.0f, -0.5f - (u(rng) + 1.0f) * 6.0f);
+        const float r = 0.5f + (u(rng) + 1.0f) * 1.5f;
+        const glm::vec4 rect = gpu::tl_boundsSphere(c, r, proj, VP);
+        if (gpu::tl_rectIsEmpty(rect)) continue;
+        const glm::vec4 ext = gpu::tl_sphereExtremesX(c, r, proj, VP);
+        // Sample the clipped ball's volume boundary densely; bucket by 16-px rows.
+        std::vector<glm::vec2> spanOfRow(GRID.tilesY, glm::vec2(1e30f, -1e30f));
+        const int n = 60000;
+        for (int k = 0; k < n; ++k) {
+            const float y = 1.0f - 2.0f * (float(k) + 0.5f) / float(n);
+            const float rad = std::sqrt(1.0f - y * y), a = 2.39996323f * float(k);
+            glm::vec3 p = c + r * glm::vec3(std::cos(a) * rad, y, std::sin(a) * rad);
+            if (-p.z < nearZ) continue;
+            const glm::vec2 q = projectToPixels(proj, p);
+            if (q.y < 0 || q.y >= VP.y) continue;
+            glm::vec2& sp = spanOfRow[uint32_t(q.y) / 16];
+            sp = glm::vec2(std::min(sp.x, q.x), std::max(sp.y, q.x));
+        }
+        for (uint32_t row = 0; row < GRID.tilesY; ++row) {
+            if (spanOfRow[row].x > spanOfRow[row].y) continue;
+            const float y0 = float(row * 16), y1 = std::min(float(row * 16 + 16), VP.y);
+            const glm::vec2 s = gpu::tl_sphereRowSpan(ext, gpu::tl_sphereSpanAtPixelY(c, r, proj, VP, y0),
+                                                      gpu::tl_sphereSpanAtPixelY(c, r, proj, VP, y1), y0, y1);
+            EXPECT_LE(s.x, spanOfRow[row].x + 1e-2f) << "sphere " << i << " row " << row;
+            EXPECT_GE(s.y, spanOfRow[row].y - 1e-2f) << "sphere " << i << " row " << row;
+            narrowed += (s.y - s.x) < 0.8f * (rect.z - rect.x);
+        }
+    }
+    EXPECT_GT(narrowed, 50);  // the refinement does narrow rows
+}
+
+TEST(LightBounds, TileTestAgreesWithPlanes)
+{
+    const glm::mat4 proj = test::makeProj(60.0f, GRID);
+    const glm::vec3 c(0.0f, 0.0f, -10.0f);
+    // Centre tile contains the light; a far corner tile does not.
+    EXPECT_TRUE(gpu::tl_sphereIntersectsTile(c, 0.5f, proj, VP, GRID.tilesX / 2, GRID.tilesY / 2, 16));
+    EXPECT_FALSE(gpu::tl_sphereIntersectsTile(c, 0.5f, proj, VP, 0, 0, 16));
+    EXPECT_TRUE(gpu::tl_sphereInFrustum(c, 0.5f, proj));
+    EXPECT_FALSE(gpu::tl_sphereInFrustum({0, 0, 3}, 0.5f, proj));
+}
+
+TEST(BinningNames, ParseAndPrint)
+{
+    for (auto m : {BoundsMethod::Sphere, BoundsMethod::AabbCorners, BoundsMethod::NaiveCorners})
+        EXPECT_EQ(parseBoundsMethod(toString(m)), m);
+    for (auto p : {OverflowPolicy::Drop, OverflowPolicy::Importance, OverflowPolicy::Unbounded})
+        EXPECT_EQ(parseOverflowPolicy(toString(p)), p);
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) EXPECT_EQ(parseCpuTilerVariant(toString(v)), v);
+    EXPECT_EQ(toString(BoundsMethod::AabbCorners), "aabb-corners");
+    EXPECT_FALSE(parseBoundsMethod("Sphere").has_value());
+    EXPECT_FALSE(parseOverflowPolicy("").has_value());
+    EXPECT_EQ(joinNames(boundsMethodNames()), "sphere, aabb-corners, naive-corners");
+    EXPECT_EQ(joinNames(overflowPolicyNames()), "drop, importance, unbounded");
+    EXPECT_EQ(joinNames(cpuTilerVariantNames()), "thesis, fast");
+}

@@ -1,0 +1,89 @@
+// tiled-cpu against forward, the ground truth: equal (every channel within 1/255)
+// whenever no tile drops a light — both layouts, MSAA 1 and 4, with transparency —
+// and, with a small tile depth, every differing pixel lies in a tile that dropped lights.
+#include <gtest/gtest.h>
+
+#include "GlTestEnv.h"
+#include "TileGrid.h"
+
+using namespace tl;
+
+namespace {
+
+struct Frame {
+    std::vector<uint8_t> image;
+    binning::TileLists lists;
+};
+
+Frame render(Settings s) {
+    test::glContext();
+    Lab lab;
+    EXPECT_EQ(lab.apply(s), "");
+    lab.frame(0);
+    Frame f;
+    f.image = lab.targets().readLdr();
+    if (const binning::TileLists* l = lab.renderer().tileLists()) f.lists = *l;
+    return f;
+}
+
+Settings base() {
+    Settings s;
+    s.scene = "atrium";
+    s.width = 200;
+    s.height = 120;
+    s.lights = 96;
+    s.tileSize = 16;
+    s.tileDepth = 4096;
+    s.transparency = true;
+    return s;
+}
+
+}  // namespace
+
+class TiledMatchesForward : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(TiledMatchesForward, WhenNothingDrops) {
+    auto [layout, msaa] = GetParam();
+    Settings s = base();
+    s.msaa = msaa;
+    s.renderer = "forward";
+    Frame ref = render(s);
+    s.renderer = "tiled-cpu";
+    s.cpuLayout = layout;
+    Frame tiled = render(s);
+    ASSERT_EQ(tiled.lists.droppedRefs(), 0u);
+    ASSERT_GT(tiled.lists.totalRefs(), 0u);
+    auto d = test::diffImages(ref.image, tiled.image, 1);
+    EXPECT_EQ(d.differing, 0) << "max diff " << d.maxDiff;
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, TiledMatchesForward,
+                         ::testing::Combine(::testing::Values("compact", "texture3d"), ::testing::Values(1, 4)));
+
+TEST(TiledCpu, DifferencesOnlyInTilesThatDropped) {
+    Settings s = base();
+    s.lights = 256;
+    s.lightDistribution = "clusters";
+    s.renderer = "forward";
+    Frame ref = render(s);
+    s.renderer = "tiled-cpu";
+    s.tileDepth = 3;
+    Frame tiled = render(s);
+    ASSERT_GT(tiled.lists.droppedRefs(), 0u) << "the test needs saturated tiles";
+    const auto& g = tiled.lists.grid;
+    int differing = 0, outside = 0;
+    for (int y = 0; y < s.height; ++y) {
+        for (int x = 0; x < s.width; ++x) {
+            size_t i = (size_t(y) * s.width + x) * 4;
+            int m = 0;
+            for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(int(ref.image[i + c]) - int(tiled.image[i + c])));
+            if (m <= 1) continue;
+            ++differing;
+            int wy = s.height - 1 - y;   // image rows are top first, tiles count from the bottom
+            uint32_t t = g.index(uint32_t(x) / g.tileSize, uint32_t(wy) / g.tileSize);
+            if (tiled.lists.dropped[t] == 0) ++outside;
+        }
+    }
+    EXPECT_GT(differing, 0) << "saturation should be visible";
+    EXPECT_EQ(outside, 0) << "pixels differ in tiles that dropped nothing";
+}

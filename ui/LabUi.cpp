@@ -1,0 +1,219 @@
+#include "LabUi.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <imgui.h>
+
+namespace tl::ui {
+namespace {
+
+const char* GROUPS[] = {"Renderer", "Scene", "Lights", "Tiling", "Quality"};
+
+void tooltip(const char* text) {
+    if (ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30);
+        ImGui::TextUnformatted(text);
+        ImGui::PopTextWrapPos();
+        ImGui::EndTooltip();
+    }
+}
+
+bool fieldWidget(Settings& s, const SettingsField& f) {
+    bool changed = false;
+    ImGui::PushID(f.key);
+    std::visit([&](auto m) {
+        using T = std::decay_t<decltype(s.*m)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+            std::string& v = s.*m;
+            if (!f.choices.empty()) {
+                if (ImGui::BeginCombo(f.key, v.c_str())) {
+                    for (const std::string& c : f.choices)
+                        if (ImGui::Selectable(c.c_str(), c == v)) { v = c; changed = true; }
+                    ImGui::EndCombo();
+                }
+            } else {
+                ImGui::TextDisabled("%s: %s", f.key, v.c_str());
+            }
+        } else if constexpr (std::is_same_v<T, bool>) {
+            changed = ImGui::Checkbox(f.key, &(s.*m));
+        } else if constexpr (std::is_same_v<T, int>) {
+            int v = s.*m;
+            ImGuiSliderFlags fl = ImGuiSliderFlags_AlwaysClamp | (f.logScale ? ImGuiSliderFlags_Logarithmic : 0);
+            if (ImGui::SliderInt(f.key, &v, int(f.min), int(f.max), "%d", fl)) { s.*m = v; changed = true; }
+        } else {
+            float v = s.*m;
+            if (ImGui::SliderFloat(f.key, &v, float(f.min), float(std::min(f.max, 100.0)), "%.3f",
+                                   ImGuiSliderFlags_AlwaysClamp | ImGuiSliderFlags_Logarithmic)) { s.*m = v; changed = true; }
+        }
+    }, f.member);
+    tooltip(f.help);
+    ImGui::PopID();
+    return changed;
+}
+
+double meanOf(const std::vector<const FrameStats*>& v, double FrameStats::*m, double* p95 = nullptr) {
+    std::vector<double> xs;
+    for (const FrameStats* s : v) if (!std::isnan(s->*m)) xs.push_back(s->*m);
+    if (xs.empty()) { if (p95) *p95 = FrameStats::NA; return FrameStats::NA; }
+    double sum = 0;
+    for (double x : xs) sum += x;
+    if (p95) { std::sort(xs.begin(), xs.end()); *p95 = xs[std::min(xs.size() - 1, size_t(xs.size() * 0.95))]; }
+    return sum / double(xs.size());
+}
+
+struct Series { const char* name; double FrameStats::*m; ImU32 color; };
+const Series SERIES[] = {
+    {"gpu frame", &FrameStats::gpuFrameMs, IM_COL32(240, 240, 240, 255)},
+    {"cpu frame", &FrameStats::cpuFrameMs, IM_COL32(150, 150, 150, 255)},
+    {"shading", &FrameStats::shadingMs, IM_COL32(90, 170, 255, 255)},
+    {"depth", &FrameStats::depthPrepassMs, IM_COL32(120, 220, 120, 255)},
+    {"cpu tiling", &FrameStats::cpuTilingMs, IM_COL32(255, 170, 60, 255)},
+    {"gpu tiling", &FrameStats::gpuTilingMs, IM_COL32(230, 90, 200, 255)},
+    {"upload", &FrameStats::uploadMs, IM_COL32(255, 230, 80, 255)},
+};
+
+void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
+    ImVec2 size(ImGui::GetContentRegionAvail().x, 150);
+    ImVec2 p0 = ImGui::GetCursorScreenPos();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(20, 20, 24, 255));
+    double ymax = 1.0;
+    for (const FrameStats* s : recent)
+        for (const Series& se : SERIES) if (!std::isnan(s->*se.m)) ymax = std::max(ymax, s->*se.m);
+    ymax = std::pow(2.0, std::ceil(std::log2(ymax)));
+    float left = 38, bottom = 14;
+    ImVec2 a(p0.x + left, p0.y + 4), b(p0.x + size.x - 4, p0.y + size.y - bottom);
+    for (int k = 0; k <= 4; ++k) {
+        float y = b.y - (b.y - a.y) * k / 4.0f;
+        dl->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), IM_COL32(60, 60, 70, 255));
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3g", ymax * k / 4.0);
+        dl->AddText(ImVec2(p0.x + 2, y - 7), IM_COL32(170, 170, 170, 255), buf);
+    }
+    dl->AddText(ImVec2(p0.x + 2, b.y + 1), IM_COL32(170, 170, 170, 255), "ms");
+    size_t n = recent.size();
+    if (n >= 2) {
+        for (const Series& se : SERIES) {
+            for (size_t i = 1; i < n; ++i) {
+                double y0 = recent[i - 1]->*se.m, y1 = recent[i]->*se.m;
+                if (std::isnan(y0) || std::isnan(y1)) continue;
+                float x0 = a.x + (b.x - a.x) * float(i - 1) / float(n - 1);
+                float x1 = a.x + (b.x - a.x) * float(i) / float(n - 1);
+                dl->AddLine(ImVec2(x0, b.y - float(y0 / ymax) * (b.y - a.y)), ImVec2(x1, b.y - float(y1 / ymax) * (b.y - a.y)),
+                            se.color, 1.5f);
+            }
+        }
+    }
+    ImGui::InvisibleButton("graph", size);
+    if (ImGui::IsItemHovered() && n >= 2) {
+        float mx = ImGui::GetIO().MousePos.x;
+        size_t i = size_t(std::clamp((mx - a.x) / (b.x - a.x), 0.0f, 1.0f) * float(n - 1) + 0.5f);
+        dl->AddLine(ImVec2(a.x + (b.x - a.x) * float(i) / float(n - 1), a.y), ImVec2(a.x + (b.x - a.x) * float(i) / float(n - 1), b.y),
+                    IM_COL32(255, 255, 255, 80));
+        ImGui::BeginTooltip();
+        ImGui::Text("frame %llu", (unsigned long long)recent[i]->frame);
+        for (const Series& se : SERIES)
+            if (!std::isnan(recent[i]->*se.m)) ImGui::TextColored(ImColor(se.color), "%-10s %7.3f ms", se.name, recent[i]->*se.m);
+        ImGui::EndTooltip();
+    }
+    // Legend with mean and p95
+    if (ImGui::BeginTable("legend", 3, ImGuiTableFlags_SizingFixedFit)) {
+        ImGui::TableSetupColumn("series");
+        ImGui::TableSetupColumn("mean ms");
+        ImGui::TableSetupColumn("p95 ms");
+        ImGui::TableHeadersRow();
+        for (const Series& se : SERIES) {
+            double p95 = 0, mean = meanOf(recent, se.m, &p95);
+            if (std::isnan(mean)) continue;
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn(); ImGui::TextColored(ImColor(se.color), "%s", se.name);
+            ImGui::TableNextColumn(); ImGui::Text("%.3f", mean);
+            ImGui::TableNextColumn(); ImGui::Text("%.3f", p95);
+        }
+        ImGui::EndTable();
+    }
+    ImGui::SliderInt("frames shown", &st.graphFrames, 30, 2000);
+    ImGui::SameLine();
+    ImGui::Checkbox("pause", &st.pauseGraphs);
+}
+
+}  // namespace
+
+bool drawSettingsFields(Settings& s, const char* group) {
+    bool changed = false;
+    for (const SettingsField& f : settingsFields())
+        if (!group || !*group || std::string(group) == f.group) changed |= fieldWidget(s, f);
+    return changed;
+}
+
+UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStats*>& recent,
+                     const std::vector<std::string>& cameraNames) {
+    UiRequests req;
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_FirstUseEver);
+    ImGui::Begin("tilelab");
+    if (!st.gpuName.empty()) ImGui::TextDisabled("%s", st.gpuName.c_str());
+    double gpuMs = meanOf(recent, &FrameStats::gpuFrameMs), cpuMs = meanOf(recent, &FrameStats::cpuFrameMs);
+    ImGui::Text("%.1f FPS (GPU %.2f ms, CPU %.2f ms)", ImGui::GetIO().Framerate, gpuMs, cpuMs);
+    if (!recent.empty()) {
+        const FrameStats& l = *recent.back();
+        if (!std::isnan(l.visibleLights))
+            ImGui::Text("visible lights %.0f   per tile: mean %.1f max %.0f", l.visibleLights, l.meanTileLights, l.maxTileLights);
+        if (!std::isnan(l.saturatedTiles))
+            ImGui::TextColored(l.droppedRefs > 0 ? ImVec4(1, 0.4f, 0.3f, 1) : ImVec4(0.6f, 0.9f, 0.6f, 1),
+                               "saturated tiles %.0f   dropped light refs %.0f", l.saturatedTiles, l.droppedRefs);
+    }
+    ImGui::Separator();
+    for (const char* g : GROUPS) {
+        if (ImGui::CollapsingHeader(g, std::string(g) == "Renderer" || std::string(g) == "Lights" || std::string(g) == "Tiling"
+                                           ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+            if (std::string(g) == "Tiling") {
+                for (int ts : {8, 16, 32, 64}) {
+                    char lbl[16];
+                    std::snprintf(lbl, sizeof lbl, "%d px", ts);
+                    if (ImGui::RadioButton(lbl, s.tileSize == ts)) s.tileSize = ts;
+                    ImGui::SameLine();
+                }
+                ImGui::NewLine();
+            }
+            if (std::string(g) == "Scene") {
+                for (const char* b : {"atrium", "landscape"}) {
+                    if (ImGui::Button(b)) s.scene = b;
+                    ImGui::SameLine();
+                }
+                ImGui::NewLine();
+                ImGui::InputText("glTF path", st.scenePath, sizeof st.scenePath);
+                ImGui::SameLine();
+                if (ImGui::Button("Open")) req.loadScene = true;
+                if (ImGui::BeginCombo("camera", s.camera.c_str())) {
+                    for (const std::string& c : cameraNames)
+                        if (ImGui::Selectable(c.c_str(), c == s.camera)) { s.camera = c; req.resetCamera = true; }
+                    ImGui::EndCombo();
+                }
+                if (ImGui::Button("Reset camera to bookmark")) req.resetCamera = true;
+            }
+            if (std::string(g) == "Quality") ImGui::Checkbox("render size follows window", &st.matchWindow);
+            drawSettingsFields(s, g);
+        }
+    }
+    if (ImGui::CollapsingHeader("Graphs", ImGuiTreeNodeFlags_DefaultOpen)) drawGraph(recent, st);
+    ImGui::Separator();
+    if (ImGui::Button("Screenshot (F12)")) req.screenshot = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Screenshot with UI")) req.screenshotUi = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Reload shaders (F5)")) req.reloadShaders = true;
+    if (!st.message.empty())
+        ImGui::TextColored(st.messageIsError ? ImVec4(1, 0.4f, 0.3f, 1) : ImVec4(0.6f, 0.9f, 0.6f, 1), "%s", st.message.c_str());
+    if (!st.shaderErrors.empty()) {
+        ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "Shader errors (last good program kept):");
+        ImGui::TextWrapped("%s", st.shaderErrors.c_str());
+    }
+    ImGui::End();
+    return req;
+}
+
+}  // namespace tl::ui
