@@ -53,6 +53,7 @@ std::vector<SettingsField> makeFields() {
 
 std::string numStr(double v) {
     std::ostringstream ss;
+    ss.precision(12);
     ss << v;
     return ss.str();
 }

@@ -87,6 +87,9 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
     if (!mTex3d || tx != mTexW || ty != mTexH || depth + 1 != mTexD || use16 != mTex16) {
         mTex3d = gl::makeTexture(GL_TEXTURE_3D, "tile lists 3D texture (thesis layout)");
         glTextureStorage3D(mTex3d.id(), 1, use16 ? GL_R16UI : GL_R32UI, tx, ty, depth + 1);
+        // Integer textures must not use a mipmapped/linear filter or they are incomplete.
+        glTextureParameteri(mTex3d.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(mTex3d.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         mTexW = tx; mTexH = ty; mTexD = depth + 1; mTex16 = use16;
     }
     size_t layer = size_t(tx) * ty;

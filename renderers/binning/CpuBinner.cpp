@@ -177,19 +177,21 @@ inline RecResult computeRec(uint32_t id, const glm::vec4& light, const FrameCtx&
     out.ty0 = int16_t(t.y);
     out.tx1 = int16_t(t.z);
     out.ty1 = int16_t(t.w);
-    if (f.refine && t.y != t.w && t.x != t.z)
+    if (f.refine && t.w - t.y >= 2 && t.z - t.x >= 2)  // rowSpan refines lights of 3+ x 3+ tiles
         out.ext = gpu::tl_sphereExtremesX(c, r, f.view.proj, f.view.viewport);
     return RecResult::Tiles;
 }
 
-// The light's x span inside tile row ty. Without refinement: the rect. With: the exact span of
+// The light's x span inside tile row ty. Without refinement (or for lights under 3 x 3 tiles,
+// where it buys little): the rect. With: the exact span of
 // the near-clipped sphere inside the row band (tl_sphereRowSpan's reasoning, one line per side:
 // the band edge nearer the side's extreme), intersected with the rect; a numerically empty
 // refined span falls back to the rect (conservative).
 inline RowSpan rowSpan(const LightRec& l, uint32_t ty, const FrameCtx& f)
 {
+    if (!f.refine || l.ty1 - l.ty0 < 2 || l.tx1 - l.tx0 < 2) return {l.rect.x, l.rect.z, l.tx0, l.tx1};
     glm::vec2 s(l.rect.x, l.rect.z);
-    if (f.refine && l.ty0 != l.ty1 && l.tx0 != l.tx1) {
+    {
         const TileGrid& g = f.grid;
         const float y0 = float(ty * g.tileSize);
         const float y1 = float(std::min((ty + 1) * g.tileSize, g.height));

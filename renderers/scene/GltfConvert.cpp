@@ -472,6 +472,9 @@ Result<SceneData> convertGltfModel(const tinygltf::Model& model) {
             if (*added) addBatchShared(scene, uint32_t(scene.primitives.size() - 1), firstInstance, uint32_t(transforms.size()));
         }
     }
+    if (defaultMaterial >= 0 && std::none_of(scene.primitives.begin(), scene.primitives.end(),
+                                             [&](const Primitive& p) { return p.material == defaultMaterial; }))
+        scene.materials.pop_back();  // only skipped primitives wanted it (it is the last material)
     if (scene.batches.empty()) return makeError("no triangles to draw (no mesh with TRIANGLES primitives in the scene)");
     computeSceneBounds(scene);
     return scene;

@@ -8,6 +8,7 @@
 #include "GlContext.h"
 #include "Lab.h"
 #include "LightGenerator.h"
+#include "MeshBuilder.h"
 #include "SceneData.h"
 
 namespace tl::test {
@@ -50,6 +51,43 @@ inline std::unique_ptr<SceneData> makePlaneScene(float size, glm::vec4 color, fl
     s->nearPlane = 0.1f;
     s->farPlane = 100.0f;
     s->bookmarks = {CameraBookmark{"bench", {0, 8, 0.01f}, 0, -89.0f, 60}};
+    return s;
+}
+
+// A small enclosed room (floor, walls, a few pillars) with an alpha-blended banner:
+// enough depth complexity and transparency to test renderers against forward, cheap
+// enough for llvmpipe with MSAA.
+inline std::unique_ptr<SceneData> makeTestRoom() {
+    auto s = std::make_unique<SceneData>();
+    s->name = "test-room";
+    Material stone;
+    stone.baseColor = glm::vec4(0.7f, 0.65f, 0.6f, 1.0f);
+    stone.specular = 0.3f;
+    Material banner;
+    banner.baseColor = glm::vec4(0.8f, 0.1f, 0.1f, 0.6f);
+    banner.alphaMode = AlphaMode::Blend;
+    banner.doubleSided = true;
+    s->materials = {stone, banner};
+    MeshBuilder mb(*s);
+    mb.begin(0);
+    mb.patch({-10, 0, 10}, {20, 0, 0}, {0, 0, -20}, 8, 8, 2.0f);     // floor, facing +y
+    mb.patch({-10, 0, -10}, {20, 0, 0}, {0, 6, 0}, 8, 3, 2.0f);      // back wall, facing +z
+    mb.patch({-10, 0, 10}, {0, 0, -20}, {0, 6, 0}, 8, 3, 2.0f);      // left wall... facing +x
+    mb.patch({10, 0, -10}, {0, 0, 20}, {0, 6, 0}, 8, 3, 2.0f);       // right wall, facing -x
+    for (int i = 0; i < 4; ++i) mb.box({-7.0f + 4.5f * i, 0, -3}, {-6.2f + 4.5f * i, 5, -2.2f}, 2.0f, 1.0f);
+    uint32_t room = mb.end();
+    mb.begin(1);
+    mb.patch({-3, 1, 2}, {6, 0, 0}, {0, 3.5f, 0}, 4, 4, 1.0f);       // banner, facing +z
+    uint32_t ban = mb.end();
+    glm::mat4 id(1.0f);
+    addBatch(*s, room, std::span<const glm::mat4>(&id, 1));
+    addBatch(*s, ban, std::span<const glm::mat4>(&id, 1));
+    computeSceneBounds(*s);
+    s->floorY = 0;
+    s->nearPlane = 0.1f;
+    s->farPlane = 100.0f;
+    s->suggestedLightRadius = 2.5f;
+    s->bookmarks = {lookAtBookmark("bench", {0, 1.7f, 9}, {0, 1.5f, -5})};
     return s;
 }
 

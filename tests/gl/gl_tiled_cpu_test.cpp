@@ -15,10 +15,24 @@ struct Frame {
     binning::TileLists lists;
 };
 
-Frame render(Settings s) {
+// Renders the test room with lights generated for it (atrium lights are too slow at
+// MSAA 4 on llvmpipe; the real atrium runs in the single-sample cases).
+Frame render(Settings s, bool room) {
     test::glContext();
     Lab lab;
     EXPECT_EQ(lab.apply(s), "");
+    if (room) {
+        auto scene = test::makeTestRoom();
+        LightParams p;
+        p.count = uint32_t(s.lights);
+        p.radiusMin = 1.5f;
+        p.radiusMax = 3.5f;
+        p.distribution = parseLightDistribution(s.lightDistribution).value();
+        p.seed = 7;
+        auto lights = generateLights(*scene, p);
+        lab.useScene(std::move(scene));
+        lab.useLights(std::move(lights));
+    }
     lab.frame(0);
     Frame f;
     f.image = lab.targets().readLdr();
@@ -46,11 +60,12 @@ TEST_P(TiledMatchesForward, WhenNothingDrops) {
     auto [layout, msaa] = GetParam();
     Settings s = base();
     s.msaa = msaa;
+    bool room = msaa > 1;
     s.renderer = "forward";
-    Frame ref = render(s);
+    Frame ref = render(s, room);
     s.renderer = "tiled-cpu";
     s.cpuLayout = layout;
-    Frame tiled = render(s);
+    Frame tiled = render(s, room);
     ASSERT_EQ(tiled.lists.droppedRefs(), 0u);
     ASSERT_GT(tiled.lists.totalRefs(), 0u);
     auto d = test::diffImages(ref.image, tiled.image, 1);
@@ -65,10 +80,10 @@ TEST(TiledCpu, DifferencesOnlyInTilesThatDropped) {
     s.lights = 256;
     s.lightDistribution = "clusters";
     s.renderer = "forward";
-    Frame ref = render(s);
+    Frame ref = render(s, false);
     s.renderer = "tiled-cpu";
     s.tileDepth = 3;
-    Frame tiled = render(s);
+    Frame tiled = render(s, false);
     ASSERT_GT(tiled.lists.droppedRefs(), 0u) << "the test needs saturated tiles";
     const auto& g = tiled.lists.grid;
     int differing = 0, outside = 0;

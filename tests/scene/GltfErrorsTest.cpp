@@ -1,6 +1,7 @@
 // Broken inputs: each gives a one-line error naming the file and the problem, never a crash.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 
 #include <stb/stb_image_write.h>
@@ -130,6 +131,22 @@ TEST(GltfErrors, GarbageNeverCrashes) {
         tl::Result<tl::SceneData> r = tl::loadGltf(writeFile("fuzz.glb", bad));
         if (!r.ok()) {
             EXPECT_EQ(r.error().find('\n'), std::string::npos) << r.error();
+        }
+    }
+}
+
+TEST(GltfErrors, WrongNumbersNeverCrash) {
+    // Every number in the JSON in turn made large (indices, counts, offsets, strides, types).
+    std::string json = quadJson({});
+    size_t dataUri = json.find("base64,"), dataEnd = json.find('"', dataUri);
+    for (size_t i = 0; i < json.size(); ++i) {
+        if (!std::isdigit(static_cast<unsigned char>(json[i])) || (i > dataUri && i < dataEnd)) continue;
+        for (const char* value : {"9", "99999", "-1"}) {
+            std::string bad = json.substr(0, i) + value + json.substr(i + 1);
+            tl::Result<tl::SceneData> r = tl::loadGltf(writeFile("numbers.gltf", bad));
+            if (!r.ok()) {
+                EXPECT_EQ(r.error().find('\n'), std::string::npos) << r.error();
+            }
         }
     }
 }

@@ -39,6 +39,18 @@ void expectConsistent(const tl::SceneData& s) {
         ASSERT_TRUE(v.tangent.w == 1.0f || v.tangent.w == -1.0f);
         ASSERT_TRUE(std::isfinite(v.uv.x) && std::isfinite(v.uv.y));
     }
+    // Winding agrees with the vertex normals (front faces counter-clockwise).
+    size_t wrong = 0, total = 0;
+    for (const tl::Primitive& p : s.primitives)
+        for (uint32_t t = 0; t < p.indexCount; t += 3) {
+            const tl::Vertex* v[3];
+            for (int k = 0; k < 3; ++k) v[k] = &s.vertices[p.baseVertex + s.indices[p.firstIndex + t + k]];
+            glm::vec3 n = glm::cross(v[1]->position - v[0]->position, v[2]->position - v[0]->position);
+            if (glm::length(n) < 1e-6f) continue;
+            ++total;
+            wrong += glm::dot(n, v[0]->normal + v[1]->normal + v[2]->normal) < 0.0f;
+        }
+    EXPECT_EQ(wrong, 0u) << "of " << total << " triangles in " << s.name;
     ASSERT_TRUE(s.bounds.valid());
     ASSERT_NE(s.bookmark("bench"), nullptr);
     ASSERT_NE(s.bookmark("overview"), nullptr);

@@ -1,0 +1,131 @@
+// SphereSoa.h: the CPU binner's sphere bounds, scalar and 4 lights at a time (internal header of
+// CpuBinner.cpp; not part of the GPU-shared light_bounds.h).
+//
+// Per light: world-space frustum cull (6 unit planes), view transform, and for spheres fully
+// beyond the near plane (d - r > near) the closed form of the tangent lines through the eye,
+// per axis a = x or y, d = -z (the same extremes tl_discRatioRange finds by tangent points):
+//     min/max a/d = (a d -+ r sqrt(a^2 + d^2 - r^2)) / (d^2 - r^2)
+// one sqrt per axis and one shared division. Spheres reaching the near plane (or the eye) are
+// `General`: the caller falls back to tl_boundsSphereUnculled (exact near clipping).
+//
+// Scalar and vector code run the very same IEEE operations in the same order (no FMA: the file
+// that includes this is compiled with -ffp-contract=off), so both variants of the binner get
+// bit-identical rects whichever path a light took.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec4.hpp>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace tl::binning::detail {
+
+enum SphereStatus : uint8_t { SphereCulled = 0, SphereSimple = 1, SphereGeneral = 2 };
+
+struct SphereFrame {
+    float pl[6][4];      // world planes, unit normals, inside when n.p + w >= 0
+    float vm[4][3];      // view matrix columns 0..3, rows 0..2 (c = vm0 x + vm1 y + vm2 z + vm3)
+    float nearZ;
+    float p00, p20, p11, p21;  // proj entries for ratio -> pixel
+    float width, height;
+
+    void set(const std::array<glm::vec4, 6>& planes, const glm::mat4& view, const glm::mat4& proj,
+             float nearPlane, float w, float h)
+    {
+        for (int i = 0; i < 6; ++i)
+            for (int k = 0; k < 4; ++k) pl[i][k] = planes[i][k];
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 3; ++r) vm[c][r] = view[c][r];
+        nearZ = nearPlane;
+        p00 = proj[0][0];
+        p20 = proj[2][0];
+        p11 = proj[1][1];
+        p21 = proj[2][1];
+        width = w;
+        height = h;
+    }
+};
+
+// Ops written once as a template so that T = float and T = 4-lane vector do the same thing.
+template <class T, class M> struct SphereMath {
+    // Returns the cull mask pieces through references; `simple` lanes get rect.
+    static inline void run(const SphereFrame& f, T x, T y, T z, T r, M& culled, M& simple, T& cx, T& cy, T& cz,
+                           T& rx0, T& ry0, T& rx1, T& ry1, T (*sqrtFn)(T))
+    {
+        const T negR = T{} - r;
+        culled = M{};
+        for (int i = 0; i < 6; ++i) {
+            const T dist = T{} + f.pl[i][0] * x + f.pl[i][1] * y + f.pl[i][2] * z + f.pl[i][3];
+            culled = culled | M(dist < negR);
+        }
+        cx = T{} + f.vm[0][0] * x + f.vm[1][0] * y + f.vm[2][0] * z + f.vm[3][0];
+        cy = T{} + f.vm[0][1] * x + f.vm[1][1] * y + f.vm[2][1] * z + f.vm[3][1];
+        cz = T{} + f.vm[0][2] * x + f.vm[1][2] * y + f.vm[2][2] * z + f.vm[3][2];
+        const T d = T{} - cz;
+        simple = M(d - r > f.nearZ);
+        const T den = (d - r) * (d + r);
+        const T inv = T{} + 1.0f / den;
+        const T sx = sqrtFn(cx * cx + den);
+        const T sy = sqrtFn(cy * cy + den);
+        const T qx0 = (cx * d - r * sx) * inv, qx1 = (cx * d + r * sx) * inv;
+        const T qy0 = (cy * d - r * sy) * inv, qy1 = (cy * d + r * sy) * inv;
+        rx0 = ((f.p00 * qx0 - f.p20) * 0.5f + 0.5f) * f.width;
+        rx1 = ((f.p00 * qx1 - f.p20) * 0.5f + 0.5f) * f.width;
+        ry0 = ((f.p11 * qy0 - f.p21) * 0.5f + 0.5f) * f.height;
+        ry1 = ((f.p11 * qy1 - f.p21) * 0.5f + 0.5f) * f.height;
+    }
+};
+
+inline float scalarSqrt(float v) { return v > 0.0f ? std::sqrt(v) : 0.0f; }  // den>0 lanes only matter
+
+// One light. Returns its status; for SphereSimple, rect holds the unclipped pixel rect.
+inline SphereStatus sphereScalar(const SphereFrame& f, const glm::vec4& l, glm::vec3& c, glm::vec4& rect)
+{
+    bool culled = false, simple = false;
+    float cx, cy, cz, x0, y0, x1, y1;
+    SphereMath<float, bool>::run(f, l.x, l.y, l.z, l.w, culled, simple, cx, cy, cz, x0, y0, x1, y1, scalarSqrt);
+    c = glm::vec3(cx, cy, cz);
+    rect = glm::vec4(x0, y0, x1, y1);
+    if (culled) return SphereCulled;
+    return simple ? SphereSimple : SphereGeneral;
+}
+
+#if defined(__SSE2__)
+typedef float V4 __attribute__((vector_size(16)));
+typedef int32_t M4 __attribute__((vector_size(16)));
+inline V4 vecSqrt(V4 v)
+{
+    const V4 zero = {0, 0, 0, 0};
+    const M4 pos = v > zero;
+    V4 s = (V4)_mm_sqrt_ps((__m128)v);
+    return (V4)((M4)s & pos);  // lanes <= 0: 0, as scalarSqrt
+}
+
+// Lights l[0..4): status and unclipped rects (valid for SphereSimple), view centres.
+inline void sphereVec4(const SphereFrame& f, const glm::vec4* l, uint8_t status[4], float cOut[4][3],
+                       float rectOut[4][4])
+{
+    const V4 x = {l[0].x, l[1].x, l[2].x, l[3].x}, y = {l[0].y, l[1].y, l[2].y, l[3].y};
+    const V4 z = {l[0].z, l[1].z, l[2].z, l[3].z}, r = {l[0].w, l[1].w, l[2].w, l[3].w};
+    M4 culled, simple;
+    V4 cx, cy, cz, x0, y0, x1, y1;
+    SphereMath<V4, M4>::run(f, x, y, z, r, culled, simple, cx, cy, cz, x0, y0, x1, y1, vecSqrt);
+    for (int k = 0; k < 4; ++k) {
+        status[k] = culled[k] ? SphereCulled : (simple[k] ? SphereSimple : SphereGeneral);
+        cOut[k][0] = cx[k];
+        cOut[k][1] = cy[k];
+        cOut[k][2] = cz[k];
+        rectOut[k][0] = x0[k];
+        rectOut[k][1] = y0[k];
+        rectOut[k][2] = x1[k];
+        rectOut[k][3] = y1[k];
+    }
+}
+#endif
+
+}  // namespace tl::binning::detail
