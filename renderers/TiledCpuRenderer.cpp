@@ -61,16 +61,20 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
 
 void TiledCpuRenderer::uploadCompact(FrameContext& ctx) {
     auto t0 = Clock::now();
+    // Pack: fixed-depth lists (drop/importance) have holes past each tile's count; the GPU
+    // gets only the refs, prefix-summed (unbounded lists are packed already).
     size_t tiles = mLists.count.size();
     mHeaderData.resize(tiles);
-    for (size_t t = 0; t < tiles; ++t) mHeaderData[t].data = glm::uvec4(mLists.offset[t], mLists.count[t], mLists.dropped[t], 0);
+    mPacked.clear();
+    mPacked.reserve(size_t(mLists.totalRefs()));
+    for (size_t t = 0; t < tiles; ++t) {
+        mHeaderData[t].data = glm::uvec4(uint32_t(mPacked.size()), mLists.count[t], mLists.dropped[t], 0);
+        const uint32_t* src = mLists.indices.data() + mLists.offset[t];
+        mPacked.insert(mPacked.end(), src, src + mLists.count[t]);
+    }
+    if (mPacked.empty()) mPacked.push_back(0);
     size_t bytes = mHeaders.upload(mHeaderData.data(), tiles * sizeof(GpuTileHeader));
-    // Fixed-depth lists have holes past each tile's count; upload the whole range the
-    // offsets address (drop/importance) or exactly the refs (unbounded).
-    size_t used = tiles ? size_t(mLists.offset[tiles - 1]) + mLists.count[tiles - 1] : 0;
-    used = std::max<size_t>(used, 1);
-    if (mLists.indices.size() < used) mLists.indices.resize(used);
-    bytes += mIndices.upload(mLists.indices.data(), used * 4);
+    bytes += mIndices.upload(mPacked.data(), mPacked.size() * 4);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
     ctx.stats.uploadMs = msSince(t0);

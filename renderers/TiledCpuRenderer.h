@@ -5,7 +5,8 @@
 // lists. Layouts (--cpu-layout):
 //   texture3d  the thesis's integer 3D texture (layer 0 count, layers 1..D indices),
 //              16-bit indices below 65536 lights, depth bounded by GL_MAX_3D_TEXTURE_SIZE
-//   compact    per-tile (offset, count, dropped) headers + one flat index list (SSBOs)
+//   compact    per-tile (offset, count, dropped) headers + one packed index list (SSBOs):
+//              only the stored refs travel, however large the tile depth
 // Upload: buffers/textures are invalidated then rewritten (the driver renames storage
 // in flight, so the CPU never waits for the GPU); bytes and time are recorded.
 #pragma once
@@ -37,6 +38,7 @@ private:
     gl::DynamicBuffer mHeaders{"tile headers (CPU lists)"};
     gl::DynamicBuffer mIndices{"tile light indices (CPU lists)"};
     std::vector<gpu::GpuTileHeader> mHeaderData;
+    std::vector<uint32_t> mPacked;
     // texture3d layout
     gl::Texture mTex3d;
     int mTexW = 0, mTexH = 0, mTexD = 0;

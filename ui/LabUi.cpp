@@ -41,6 +41,10 @@ bool fieldWidget(Settings& s, const SettingsField& f) {
             changed = ImGui::Checkbox(f.key, &(s.*m));
         } else if constexpr (std::is_same_v<T, int>) {
             int v = s.*m;
+            if (f.max - f.min > 1e7) {   // sliders cannot span the whole int range: type it
+                if (ImGui::InputInt(f.key, &v)) { s.*m = int(std::clamp<double>(v, f.min, f.max)); changed = true; }
+                return;
+            }
             ImGuiSliderFlags fl = ImGuiSliderFlags_AlwaysClamp | (f.logScale ? ImGuiSliderFlags_Logarithmic : 0);
             if (ImGui::SliderInt(f.key, &v, int(f.min), int(f.max), "%d", fl)) { s.*m = v; changed = true; }
         } else {
@@ -84,13 +88,13 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
     for (const FrameStats* s : recent)
         for (const Series& se : SERIES) if (!std::isnan(s->*se.m)) ymax = std::max(ymax, s->*se.m);
     ymax = std::pow(2.0, std::ceil(std::log2(ymax)));
-    float left = 38, bottom = 14;
+    float left = 44, bottom = 14;
     ImVec2 a(p0.x + left, p0.y + 4), b(p0.x + size.x - 4, p0.y + size.y - bottom);
     for (int k = 0; k <= 4; ++k) {
         float y = b.y - (b.y - a.y) * k / 4.0f;
         dl->AddLine(ImVec2(a.x, y), ImVec2(b.x, y), IM_COL32(60, 60, 70, 255));
         char buf[32];
-        std::snprintf(buf, sizeof buf, "%.3g", ymax * k / 4.0);
+        std::snprintf(buf, sizeof buf, ymax >= 100 ? "%.0f" : "%.3g", ymax * k / 4.0);
         dl->AddText(ImVec2(p0.x + 2, y - 7), IM_COL32(170, 170, 170, 255), buf);
     }
     dl->AddText(ImVec2(p0.x + 2, b.y + 1), IM_COL32(170, 170, 170, 255), "ms");
@@ -153,8 +157,9 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
                      const std::vector<std::string>& cameraNames) {
     UiRequests req;
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(460, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("tilelab");
+    ImGui::PushItemWidth(-ImGui::GetFontSize() * 11);
     if (!st.gpuName.empty()) ImGui::TextDisabled("%s", st.gpuName.c_str());
     double gpuMs = meanOf(recent, &FrameStats::gpuFrameMs), cpuMs = meanOf(recent, &FrameStats::cpuFrameMs);
     ImGui::Text("%.1f FPS (GPU %.2f ms, CPU %.2f ms)", ImGui::GetIO().Framerate, gpuMs, cpuMs);
@@ -212,6 +217,7 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
         ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "Shader errors (last good program kept):");
         ImGui::TextWrapped("%s", st.shaderErrors.c_str());
     }
+    ImGui::PopItemWidth();
     ImGui::End();
     return req;
 }

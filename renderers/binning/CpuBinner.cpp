@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "SphereSoa.h"
 #include "light_bounds.h"
 
 namespace tl::binning {
@@ -133,6 +134,7 @@ struct FrameCtx {
     uint32_t depth = 1;
     std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
     const glm::vec2* lineKq = nullptr;     // tl_screenLineSlope of row boundary j (y = min(jS, H))
+    detail::SphereFrame sf;                // Sphere method: planes, view, proj terms (SphereSoa.h)
 };
 
 struct LightRec {          // 64 bytes: one visible light that touches at least one tile
@@ -145,6 +147,11 @@ struct LightRec {          // 64 bytes: one visible light that touches at least 
     int16_t tx0, ty0, tx1, ty1;
 };
 
+struct TileRect {          // 12 bytes: a visible light's tile rect (fast Drop, plain rects)
+    uint32_t id;
+    int16_t tx0, ty0, tx1, ty1;
+};
+
 struct RowSpan {
     float x0, x1;          // pixels
     int tx0, tx1;          // tiles, empty when tx0 > tx1
@@ -152,19 +159,34 @@ struct RowSpan {
 
 enum class RecResult { Culled, Offscreen, Tiles };
 
+// Pixel rect of a visible sphere: the closed form (clipped) when it is fully beyond the near
+// plane, else the exact near-clipped projection.
+inline glm::vec4 sphereRectFinish(detail::SphereStatus st, const glm::vec3& c, float r, const glm::vec4& rect,
+                                  const FrameCtx& f)
+{
+    return st == detail::SphereSimple ? gpu::tl_clipRectToViewport(rect, f.view.viewport)
+                                      : gpu::tl_boundsSphereUnculled(c, r, f.view.proj, f.view.viewport);
+}
+
 inline RecResult computeRec(uint32_t id, const glm::vec4& light, const FrameCtx& f, LightRec& out)
 {
     const glm::vec3 world(light);
     const float r = light.w;
-    // Cull in world space with planes normalized once per frame (tl_sphereInFrustum's test).
-    for (const glm::vec4& p : f.worldPlanes)
-        if (p.x * world.x + p.y * world.y + p.z * world.z + p.w < -r) return RecResult::Culled;
-    const glm::vec3 c(f.view.view * glm::vec4(world, 1.0f));
+    glm::vec3 c;
     glm::vec4 rect;
-    switch (f.method) {
-    case BoundsMethod::Sphere: rect = gpu::tl_boundsSphereUnculled(c, r, f.view.proj, f.view.viewport); break;
-    case BoundsMethod::AabbCorners: rect = gpu::tl_boundsAabbCorners(world, r, f.view.viewProj, f.view.viewport); break;
-    default: rect = gpu::tl_boundsNaiveCorners(world, r, f.view.viewProj, f.view.viewport); break;
+    if (f.method == BoundsMethod::Sphere) {
+        // Cull + view transform + closed-form rect, the very maths of the fast variant's SoA pass.
+        const detail::SphereStatus st = detail::sphereScalar(f.sf, light, c, rect);
+        if (st == detail::SphereCulled) return RecResult::Culled;
+        rect = sphereRectFinish(st, c, r, rect, f);
+    } else {
+        // Cull in world space with planes normalized once per frame (tl_sphereInFrustum's test).
+        for (const glm::vec4& p : f.worldPlanes)
+            if (p.x * world.x + p.y * world.y + p.z * world.z + p.w < -r) return RecResult::Culled;
+        c = glm::vec3(f.view.view * glm::vec4(world, 1.0f));
+        rect = f.method == BoundsMethod::AabbCorners
+                   ? gpu::tl_boundsAabbCorners(world, r, f.view.viewProj, f.view.viewport)
+                   : gpu::tl_boundsNaiveCorners(world, r, f.view.viewProj, f.view.viewport);
     }
     const glm::ivec4 t = gpu::tl_pixelRectToTiles(rect, f.grid.tileSize, f.grid.tilesX, f.grid.tilesY);
     if (t.x > t.z) return RecResult::Offscreen;
@@ -248,6 +270,10 @@ struct Scratch {
     std::vector<uint32_t> cnt, off, cur;
     std::vector<RowSpan> spans;
     std::vector<Candidate> cand;
+    // Drop on plain rects (binFastRects): per band row, next non-full tile; rows of the band
+    // that still have a non-full tile; full tiles per row; 2D difference grid of candidates.
+    std::vector<uint32_t> bandNext, rowNext, rowFull;
+    std::vector<int32_t> bandDiff, col;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -279,10 +305,14 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> rowList;           // slots of the lights touching each row, ascending
     std::vector<glm::ivec2> rowTiles;        // Unbounded: tile span of each row-list entry
     std::vector<uint32_t> chunkEnd, chunkVisible;
+    std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
+    uint32_t bandRows = 1, bandCount = 1;
+    size_t lightsTotal = 0;
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
     // thesis
     std::vector<RowSpan> thesisRows;
+    std::vector<uint32_t> thesisXY;          // Drop: count then dropped, [tx * tilesY + ty]
     std::vector<uint32_t> candOffset, candCursor;
     std::vector<Candidate> cand;
     std::vector<glm::vec2> lineKq;           // per row boundary, see FrameCtx
@@ -307,6 +337,9 @@ struct CpuBinner::Impl {
 
     void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
+    void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
+    void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk);
+    void processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out, int chunks);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
 };
@@ -321,8 +354,16 @@ void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCt
     std::fill(out.dropped.begin(), out.dropped.end(), 0u);
     growTo(thesisRows, g.tilesY);
     uint32_t visible = 0;
-    // Drop: the thesis loop. Others: pass 0 counts candidates, pass 1 stores them.
+    // Drop: the thesis loop, its counters in the thesis's [X][Y] order (x outer, y inner walks
+    // them contiguously). Others: pass 0 counts candidates, pass 1 stores them.
     const int passes = policy == OverflowPolicy::Drop ? 1 : 2;
+    uint32_t *xyCount = nullptr, *xyDropped = nullptr;
+    if (policy == OverflowPolicy::Drop) {
+        growTo(thesisXY, size_t(tiles) * 2);
+        std::fill(thesisXY.begin(), thesisXY.begin() + size_t(tiles) * 2, 0u);
+        xyCount = thesisXY.data();
+        xyDropped = thesisXY.data() + tiles;
+    }
     if (passes == 2) {
         growTo(candOffset, tiles + 1);
         growTo(candCursor, tiles);
@@ -343,8 +384,9 @@ void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCt
                     if (tx < rs.tx0 || tx > rs.tx1) continue;
                     const uint32_t t = g.index(uint32_t(tx), uint32_t(ty));
                     if (policy == OverflowPolicy::Drop) {
-                        if (out.count[t] < depth) out.indices[size_t(t) * depth + out.count[t]++] = id;
-                        else ++out.dropped[t];
+                        const uint32_t k = uint32_t(tx) * g.tilesY + uint32_t(ty);  // [X][Y] counters
+                        if (xyCount[k] < depth) out.indices[size_t(t) * depth + xyCount[k]++] = id;
+                        else ++xyDropped[k];
                     } else if (pass == 0) {
                         ++out.count[t];
                     } else {
@@ -366,7 +408,13 @@ void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCt
         }
     }
     if (policy == OverflowPolicy::Drop) {
-        for (uint32_t t = 0; t < tiles; ++t) out.offset[t] = t * depth;
+        for (uint32_t ty = 0; ty < g.tilesY; ++ty)
+            for (uint32_t tx = 0; tx < g.tilesX; ++tx) {
+                const uint32_t t = g.index(tx, ty), k = tx * g.tilesY + ty;
+                out.offset[t] = t * depth;
+                out.count[t] = xyCount[k];
+                out.dropped[t] = xyDropped[k];
+            }
     } else if (policy == OverflowPolicy::Unbounded) {
         out.indices.resize(candOffset[tiles]);
         for (uint32_t t = 0; t < tiles; ++t) {
@@ -485,8 +533,167 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
     }
 }
 
+// Fast, Drop policy on plain rects (refineRows off or not the sphere method). Two phases:
+//   A  lights in `threads` equal chunks: cull + bounds (sphere: 4 lights per SIMD op), tile
+//      rects stored compacted from the chunk's first light.          | barrier
+//   B  bands of `bandRows` tile rows handed out dynamically; a band scans the rects in id order.
+//      Per light: O(1) on a 2D difference grid (candidates = stored + dropped, exact per tile),
+//      then only the rows of the band that still have a non-full tile, and in each only its
+//      non-full tiles (union-find "next non-full"): saturated tiles and rows cost nothing.
+void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
+                                 int chunk)
+{
+    const TileGrid& g = f.grid;
+    TileRect* dst = rects.data();
+    size_t slot = i0;
+    uint32_t visible = 0;
+    auto emit = [&](uint32_t id, const glm::vec4& rect) {
+        const glm::ivec4 t = gpu::tl_pixelRectToTiles(rect, g.tileSize, g.tilesX, g.tilesY);
+        if (t.x > t.z) return;
+        dst[slot++] = {id, int16_t(t.x), int16_t(t.y), int16_t(t.z), int16_t(t.w)};
+    };
+    size_t i = i0;
+    if (f.method == BoundsMethod::Sphere) {
+#if defined(__SSE2__)
+        for (; i + 4 <= i1; i += 4) {
+            uint8_t st[4];
+            float c[4][3], r4[4][4];
+            detail::sphereVec4(f.sf, lights.data() + i, st, c, r4);
+            for (int k = 0; k < 4; ++k) {
+                if (st[k] == detail::SphereCulled) continue;
+                ++visible;
+                const glm::vec3 ck(c[k][0], c[k][1], c[k][2]);
+                const glm::vec4 rk(r4[k][0], r4[k][1], r4[k][2], r4[k][3]);
+                emit(uint32_t(i + k), sphereRectFinish(detail::SphereStatus(st[k]), ck, lights[i + k].w, rk, f));
+            }
+        }
+#endif
+        for (; i < i1; ++i) {
+            glm::vec3 c;
+            glm::vec4 rect;
+            const detail::SphereStatus st = detail::sphereScalar(f.sf, lights[i], c, rect);
+            if (st == detail::SphereCulled) continue;
+            ++visible;
+            emit(uint32_t(i), sphereRectFinish(st, c, lights[i].w, rect, f));
+        }
+    } else {
+        for (; i < i1; ++i) {
+            LightRec l;
+            const RecResult res = computeRec(uint32_t(i), lights[i], f, l);
+            if (res == RecResult::Culled) continue;
+            ++visible;
+            if (res == RecResult::Tiles) dst[slot++] = {uint32_t(i), l.tx0, l.ty0, l.tx1, l.ty1};
+        }
+    }
+    chunkEnd[chunk] = uint32_t(slot);
+    chunkVisible[chunk] = visible;
+}
+
+inline uint32_t findLive(uint32_t* next, uint32_t x)
+{
+    while (next[x] != x) {
+        next[x] = next[next[x]];
+        x = next[x];
+    }
+    return x;
+}
+
+void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out, int chunks)
+{
+    const TileGrid& g = f.grid;
+    const uint32_t n = g.tilesX, depth = f.depth, stride = n + 1;
+    const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    growTo(s.bandNext, size_t(nr) * stride);
+    growTo(s.bandDiff, size_t(nr + 1) * stride);
+    growTo(s.rowNext, nr + 1);
+    growTo(s.rowFull, nr);
+    growTo(s.col, stride);
+    uint32_t* next = s.bandNext.data();
+    int32_t* diff = s.bandDiff.data();
+    uint32_t* rowNext = s.rowNext.data();
+    uint32_t* rowFull = s.rowFull.data();
+    for (uint32_t y = 0; y < nr; ++y)
+        for (uint32_t x = 0; x <= n; ++x) next[y * stride + x] = x;
+    std::fill(diff, diff + size_t(nr + 1) * stride, 0);
+    for (uint32_t y = 0; y <= nr; ++y) rowNext[y] = y;
+    std::fill(rowFull, rowFull + nr, 0u);
+    uint32_t* count = out.count.data() + size_t(r0) * n;
+    std::fill(count, count + size_t(nr) * n, 0u);
+    uint32_t* indices = out.indices.data() + size_t(r0) * n * depth;
+    const int br0 = int(r0), br1 = int(r1) - 1;
+    for (int c = 0; c < chunks; ++c) {
+        const size_t e0 = lightsTotal * size_t(c) / size_t(chunks), e1 = chunkEnd[c];
+        for (size_t e = e0; e < e1; ++e) {
+            const TileRect l = rects[e];
+            if (l.ty1 < br0 || l.ty0 > br1) continue;
+            const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
+            const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
+            diff[y0 * stride + x0] += 1;
+            diff[y0 * stride + x1 + 1] -= 1;
+            diff[(y1 + 1) * stride + x0] -= 1;
+            diff[(y1 + 1) * stride + x1 + 1] += 1;
+            for (uint32_t y = findLive(rowNext, y0); y <= y1; y = findLive(rowNext, y + 1)) {
+                uint32_t* nx = next + y * stride;
+                uint32_t* cnt = count + y * n;
+                uint32_t* idx = indices + size_t(y) * n * depth;
+                for (uint32_t x = findLive(nx, x0); x <= x1; x = findLive(nx, x + 1)) {
+                    idx[size_t(x) * depth + cnt[x]] = l.id;
+                    if (++cnt[x] == depth) {
+                        nx[x] = x + 1;
+                        if (++rowFull[y] == n) rowNext[y] = y + 1;
+                    }
+                }
+            }
+        }
+    }
+    int32_t* col = s.col.data();
+    std::fill(col, col + stride, 0);
+    for (uint32_t y = 0; y < nr; ++y) {
+        int32_t run = 0;
+        const uint32_t base = (r0 + y) * n;
+        for (uint32_t x = 0; x < n; ++x) {
+            col[x] += diff[y * stride + x];
+            run += col[x];
+            out.dropped[base + x] = uint32_t(run) - count[y * n + x];
+            out.offset[base + x] = (base + x) * depth;
+        }
+    }
+}
+
+void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
+{
+    const size_t count = lights.size();
+    const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
+    if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
+    const uint32_t rows = f.grid.tilesY;
+    // Bands: enough for dynamic balance (4 per thread), each rescans the rect list.
+    bandCount = std::min<uint32_t>(rows, uint32_t(getenv("TLBANDS") ? atoi(getenv("TLBANDS")) : 4 * threads));
+    bandRows = (rows + bandCount - 1) / bandCount;
+    bandCount = (rows + bandRows - 1) / bandRows;
+    lightsTotal = count;
+    growTo(rects, count);
+    growTo(chunkEnd, threads);
+    growTo(chunkVisible, threads);
+    if (scratch.size() < size_t(threads)) scratch.resize(threads);
+    nextRow.store(0, std::memory_order_relaxed);
+    auto region = [&](int tid) {
+        const size_t i0 = count * size_t(tid) / size_t(threads), i1 = count * size_t(tid + 1) / size_t(threads);
+        rectsChunk(lights, i0, i1, f, tid);
+        if (threads > 1) pool->barrier();
+        Scratch& sc = scratch[tid];
+        for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;)
+            processBand(b, sc, f, out, threads);
+    };
+    if (threads > 1) pool->run(region);
+    else region(0);
+    uint32_t visible = 0;
+    for (int c = 0; c < threads; ++c) visible += chunkVisible[c];
+    out.visibleLights = visible;
+}
+
 void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
+    if (options.overflow == OverflowPolicy::Drop && !f.refine) return binFastRects(lights, f, out);
     const size_t count = lights.size();
     const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
@@ -604,6 +811,7 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     for (uint32_t j = 0; j <= grid.tilesY; ++j)
         mImpl->lineKq[j] = gpu::tl_screenLineSlope(p, f.view.viewport, float(std::min(j * grid.tileSize, grid.height)));
     f.lineKq = mImpl->lineKq.data();
+    f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);
     mImpl->prepareOut(f, out);
     if (mImpl->options.variant == CpuTilerVariant::Thesis) mImpl->binThesis(lightsWorld, f, out);
     else mImpl->binFast(lightsWorld, f, out);

@@ -13,6 +13,7 @@
 // bit-identical rects whichever path a light took.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -52,10 +53,10 @@ struct SphereFrame {
 };
 
 // Ops written once as a template so that T = float and T = 4-lane vector do the same thing.
-template <class T, class M> struct SphereMath {
+template <class T, class M, T (*SqrtFn)(T)> struct SphereMath {
     // Returns the cull mask pieces through references; `simple` lanes get rect.
     static inline void run(const SphereFrame& f, T x, T y, T z, T r, M& culled, M& simple, T& cx, T& cy, T& cz,
-                           T& rx0, T& ry0, T& rx1, T& ry1, T (*sqrtFn)(T))
+                           T& rx0, T& ry0, T& rx1, T& ry1)
     {
         const T negR = T{} - r;
         culled = M{};
@@ -70,8 +71,8 @@ template <class T, class M> struct SphereMath {
         simple = M(d - r > f.nearZ);
         const T den = (d - r) * (d + r);
         const T inv = T{} + 1.0f / den;
-        const T sx = sqrtFn(cx * cx + den);
-        const T sy = sqrtFn(cy * cy + den);
+        const T sx = SqrtFn(cx * cx + den);
+        const T sy = SqrtFn(cy * cy + den);
         const T qx0 = (cx * d - r * sx) * inv, qx1 = (cx * d + r * sx) * inv;
         const T qy0 = (cy * d - r * sy) * inv, qy1 = (cy * d + r * sy) * inv;
         rx0 = ((f.p00 * qx0 - f.p20) * 0.5f + 0.5f) * f.width;
@@ -88,7 +89,7 @@ inline SphereStatus sphereScalar(const SphereFrame& f, const glm::vec4& l, glm::
 {
     bool culled = false, simple = false;
     float cx, cy, cz, x0, y0, x1, y1;
-    SphereMath<float, bool>::run(f, l.x, l.y, l.z, l.w, culled, simple, cx, cy, cz, x0, y0, x1, y1, scalarSqrt);
+    SphereMath<float, bool, scalarSqrt>::run(f, l.x, l.y, l.z, l.w, culled, simple, cx, cy, cz, x0, y0, x1, y1);
     c = glm::vec3(cx, cy, cz);
     rect = glm::vec4(x0, y0, x1, y1);
     if (culled) return SphereCulled;
@@ -114,7 +115,7 @@ inline void sphereVec4(const SphereFrame& f, const glm::vec4* l, uint8_t status[
     const V4 z = {l[0].z, l[1].z, l[2].z, l[3].z}, r = {l[0].w, l[1].w, l[2].w, l[3].w};
     M4 culled, simple;
     V4 cx, cy, cz, x0, y0, x1, y1;
-    SphereMath<V4, M4>::run(f, x, y, z, r, culled, simple, cx, cy, cz, x0, y0, x1, y1, vecSqrt);
+    SphereMath<V4, M4, vecSqrt>::run(f, x, y, z, r, culled, simple, cx, cy, cz, x0, y0, x1, y1);
     for (int k = 0; k < 4; ++k) {
         status[k] = culled[k] ? SphereCulled : (simple[k] ? SphereSimple : SphereGeneral);
         cOut[k][0] = cx[k];

@@ -1,0 +1,37 @@
+// tile_cull_shared.h: slots, uniform locations and enums of the GPU tilers (TiledGpuRenderer),
+// seen by C++ (renderers/TiledGpuRenderer.cpp) and by the compute shaders under shaders/tiled/.
+// The tile lists themselves use gpu_shared.h's slots (TL_SSBO_TILE_HEADERS / _INDICES).
+#ifndef TL_TILE_CULL_SHARED_H
+#define TL_TILE_CULL_SHARED_H
+#include "tl_compat.h"
+
+TL_NAMESPACE_BEGIN
+
+// Shader storage blocks private to the culling passes (after gpu_shared.h's 0..3).
+TL_CONST uint TL_SSBO_CULL_STATS = 4u;     // uvec4(visibleLights, totalRefs, -, -)
+TL_CONST uint TL_SSBO_TILE_COUNTS = 5u;    // per tile: raw count of lights touching it
+TL_CONST uint TL_SSBO_TILE_CURSORS = 6u;   // per tile: fill cursor (atomic unbounded fill)
+
+TL_CONST uint TL_ATOMIC_GROUP_SIZE = 64u;  // threads per workgroup of the one-thread-per-light cull
+TL_CONST uint TL_SCAN_GROUP_SIZE = 1024u;  // the single workgroup of the prefix sum over tiles
+TL_CONST uint TL_CLAMP_GROUP_SIZE = 256u;
+
+// Uniform locations (explicit, set with glProgramUniform*).
+TL_CONST int TL_LOC_BOUNDS = 0;            // TL_BOUNDS_*
+TL_CONST int TL_LOC_DEPTH = 1;             // tile depth D (drop)
+TL_CONST int TL_LOC_PASS = 2;              // TL_PASS_*
+TL_CONST int TL_LOC_CAPACITY = 3;          // index list capacity (unbounded)
+
+// Bound methods: the order of binning::BoundsMethod.
+TL_CONST uint TL_BOUNDS_SPHERE = 0u;
+TL_CONST uint TL_BOUNDS_AABB_CORNERS = 1u;
+TL_CONST uint TL_BOUNDS_NAIVE_CORNERS = 2u;
+
+// Passes of the cull shaders.
+TL_CONST uint TL_PASS_DROP = 0u;           // fixed-depth lists, keep the first D
+TL_CONST uint TL_PASS_COUNT = 1u;          // unbounded, pass 1: count per tile
+TL_CONST uint TL_PASS_FILL = 2u;           // unbounded, pass 3: write at the scanned offsets
+
+TL_NAMESPACE_END
+
+#endif  // TL_TILE_CULL_SHARED_H

@@ -1,0 +1,43 @@
+#version 450 core
+// tile_scan.comp: unbounded lists, pass 2 — exclusive prefix sum of the per-tile counts into
+// the header offsets, on the GPU (one workgroup of TL_SCAN_GROUP_SIZE threads; each thread
+// sums a contiguous chunk of tiles, the chunk sums are scanned in shared memory, then each
+// thread writes its chunk). The index list has a fixed capacity (the renderer grows it from
+// the delayed readback of the total): a tile that would run past it keeps what fits and
+// counts the rest as dropped, so nothing is ever written out of bounds.
+// cullStats.y = total references (unclamped), for the renderer's capacity growth.
+#include "tile_cull_common.glsl"
+
+layout(local_size_x = TL_SCAN_GROUP_SIZE) in;
+
+layout(std430, binding = 1) writeonly buffer TileHeaderBlock { GpuTileHeader tileHeaders[]; };
+layout(std430, binding = 5) readonly buffer TileCountBlock { uint tileCounts[]; };
+
+shared uint sScan[TL_SCAN_GROUP_SIZE];
+
+void main() {
+    const uint N = TL_SCAN_GROUP_SIZE;
+    uint lid = gl_LocalInvocationID.x;
+    uint tiles = tileCount();
+    uint chunk = (tiles + N - 1u) / N;
+    uint t0 = min(lid * chunk, tiles);
+    uint t1 = min(t0 + chunk, tiles);
+    uint sum = 0u;
+    for (uint t = t0; t < t1; ++t) sum += tileCounts[t];
+    sScan[lid] = sum;
+    barrier();
+    for (uint o = 1u; o < N; o <<= 1u) {
+        uint v = lid >= o ? sScan[lid - o] : 0u;
+        barrier();
+        sScan[lid] += v;
+        barrier();
+    }
+    uint offset = sScan[lid] - sum;   // exclusive
+    for (uint t = t0; t < t1; ++t) {
+        uint c = tileCounts[t];
+        uint fits = offset >= uCapacity ? 0u : min(c, uCapacity - offset);
+        tileHeaders[t].data = uvec4(min(offset, uCapacity), fits, c - fits, 0u);
+        offset += c;
+    }
+    if (lid == N - 1u) cullStats.y = sScan[N - 1u];
+}
