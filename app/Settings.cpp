@@ -16,7 +16,7 @@ std::vector<SettingsField> makeFields() {
         F("camera", camera, "Scene", "Camera bookmark of the scene (bench, overview, ...)", 0, 0, {}, false, true),
         F("fit_to", fitTo, "Scene", "glTF: scale the model so its largest extent is this many metres (0 = as authored)", 0, 10000),
         F("renderer", renderer, "Renderer", "Renderer", 0, 0,
-          {"forward", "tiled-cpu"}, false, true),
+          {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic"}, false, true),
         F("lights", lights, "Lights", "Number of point lights", 0, 1000000, {}, true, true),
         F("light_radius", lightRadius, "Lights", "Mean light radius in world units (0 = the scene's suggestion)", 0, 1000, {}, false, true),
         F("light_radius_spread", lightRadiusSpread, "Lights", "Radii vary in [R(1-s), R(1+s)]", 0, 1),

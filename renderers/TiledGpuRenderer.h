@@ -82,7 +82,7 @@ private:
     bool mWarnedImportance = false;
     // GPU lists and scratch.
     gl::Buffer mHeaders, mIndices, mCounts, mCursors, mStats;
-    size_t mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0;
+    size_t mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mCursorBytes = 0;
     uint32_t mCapacity = 0;        // index list capacity in entries (unbounded)
     uint32_t mWantCapacity = 0;    // from the readback: the largest total seen
     std::array<Readback, READBACK_RING> mRing;

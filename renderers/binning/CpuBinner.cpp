@@ -557,14 +557,21 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
 #if defined(__SSE2__)
         for (; i + 4 <= i1; i += 4) {
             uint8_t st[4];
-            float c[4][3], r4[4][4];
-            detail::sphereVec4(f.sf, lights.data() + i, st, c, r4);
+            float c[4][3];
+            int32_t t4[4][4];
+            detail::sphereVec4(f.sf, lights.data() + i, st, c, t4, float(g.tileSize), int32_t(g.tilesX),
+                               int32_t(g.tilesY));
             for (int k = 0; k < 4; ++k) {
                 if (st[k] == detail::SphereCulled) continue;
                 ++visible;
+                if (st[k] == detail::SphereSimple) {
+                    if (t4[k][0] <= t4[k][2])
+                        dst[slot++] = {uint32_t(i + k), int16_t(t4[k][0]), int16_t(t4[k][1]), int16_t(t4[k][2]),
+                                       int16_t(t4[k][3])};
+                    continue;
+                }
                 const glm::vec3 ck(c[k][0], c[k][1], c[k][2]);
-                const glm::vec4 rk(r4[k][0], r4[k][1], r4[k][2], r4[k][3]);
-                emit(uint32_t(i + k), sphereRectFinish(detail::SphereStatus(st[k]), ck, lights[i + k].w, rk, f));
+                emit(uint32_t(i + k), gpu::tl_boundsSphereUnculled(ck, lights[i + k].w, f.view.proj, f.view.viewport));
             }
         }
 #endif

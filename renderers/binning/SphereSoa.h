@@ -107,24 +107,41 @@ inline V4 vecSqrt(V4 v)
     return (V4)((M4)s & pos);  // lanes <= 0: 0, as scalarSqrt
 }
 
-// Lights l[0..4): status and unclipped rects (valid for SphereSimple), view centres.
+// Lights l[0..4): status, view centres, and for SphereSimple lanes the tile rect of the clipped
+// pixel rect (tiles[k] = tx0, ty0, tx1, ty1; tx0 > tx1 when empty). The conversion equals
+// tl_clipRectToViewport + tl_pixelRectToTiles exactly: on the clipped rect (x0 in [0, W),
+// x1 in (0, W]) floor is truncation and ceil(q) - 1 is trunc(q) - (trunc(q) == q).
 inline void sphereVec4(const SphereFrame& f, const glm::vec4* l, uint8_t status[4], float cOut[4][3],
-                       float rectOut[4][4])
+                       int32_t tiles[4][4], float tileSize, int32_t tilesX, int32_t tilesY)
 {
     const V4 x = {l[0].x, l[1].x, l[2].x, l[3].x}, y = {l[0].y, l[1].y, l[2].y, l[3].y};
     const V4 z = {l[0].z, l[1].z, l[2].z, l[3].z}, r = {l[0].w, l[1].w, l[2].w, l[3].w};
     M4 culled, simple;
     V4 cx, cy, cz, x0, y0, x1, y1;
     SphereMath<V4, M4, vecSqrt>::run(f, x, y, z, r, culled, simple, cx, cy, cz, x0, y0, x1, y1);
+    const V4 zero = {0, 0, 0, 0};
+    const M4 empty = ~(x0 <= x1) | ~(y0 <= y1) | (x1 <= zero) | (y1 <= zero) | (x0 >= f.width) | (y0 >= f.height);
+    const V4 cx0 = x0 < zero ? zero : x0, cy0 = y0 < zero ? zero : y0;
+    const V4 cx1 = f.width < x1 ? f.width + zero : x1, cy1 = f.height < y1 ? f.height + zero : y1;
+    const V4 qx0 = cx0 / tileSize, qy0 = cy0 / tileSize, qx1 = cx1 / tileSize, qy1 = cy1 / tileSize;
+    const M4 lx = __builtin_convertvector(qx0, M4), ly = __builtin_convertvector(qy0, M4);
+    M4 hx = __builtin_convertvector(qx1, M4), hy = __builtin_convertvector(qy1, M4);
+    hx = hx + (__builtin_convertvector(hx, V4) == qx1);  // true lanes are -1
+    hy = hy + (__builtin_convertvector(hy, V4) == qy1);
+    const M4 lastX = {tilesX - 1, tilesX - 1, tilesX - 1, tilesX - 1}, lastY = {tilesY - 1, tilesY - 1, tilesY - 1, tilesY - 1};
+    hx = hx > lastX ? lastX : hx;
+    hy = hy > lastY ? lastY : hy;
+    const M4 lx2 = lx > lastX ? lastX : lx, ly2 = ly > lastY ? lastY : ly;
+    const M4 none = empty | (lx2 > hx) | (ly2 > hy);
     for (int k = 0; k < 4; ++k) {
         status[k] = culled[k] ? SphereCulled : (simple[k] ? SphereSimple : SphereGeneral);
         cOut[k][0] = cx[k];
         cOut[k][1] = cy[k];
         cOut[k][2] = cz[k];
-        rectOut[k][0] = x0[k];
-        rectOut[k][1] = y0[k];
-        rectOut[k][2] = x1[k];
-        rectOut[k][3] = y1[k];
+        tiles[k][0] = none[k] ? 1 : lx2[k];
+        tiles[k][1] = ly2[k];
+        tiles[k][2] = none[k] ? 0 : hx[k];
+        tiles[k][3] = hy[k];
     }
 }
 #endif
