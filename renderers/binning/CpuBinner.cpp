@@ -307,6 +307,7 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> chunkEnd, chunkVisible;
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     uint32_t bandRows = 1, bandCount = 1;
+    std::vector<uint32_t> bandStart, bandList;  // rect slots of the lights touching each band
     size_t lightsTotal = 0;
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
@@ -628,11 +629,10 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
     std::fill(count, count + size_t(nr) * n, 0u);
     uint32_t* indices = out.indices.data() + size_t(r0) * n * depth;
     const int br0 = int(r0), br1 = int(r1) - 1;
-    for (int c = 0; c < chunks; ++c) {
-        const size_t e0 = lightsTotal * size_t(c) / size_t(chunks), e1 = chunkEnd[c];
-        for (size_t e = e0; e < e1; ++e) {
-            const TileRect l = rects[e];
-            if (l.ty1 < br0 || l.ty0 > br1) continue;
+    (void)chunks;
+    {
+        for (uint32_t e = bandStart[band], eEnd = bandStart[band + 1]; e < eEnd; ++e) {
+            const TileRect l = rects[bandList[e]];
             const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
             const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
             diff[y0 * stride + x0] += 1;
@@ -674,19 +674,46 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     const uint32_t rows = f.grid.tilesY;
     // Bands: enough for dynamic balance (4 per thread), each rescans the rect list.
-    bandCount = std::min<uint32_t>(rows, uint32_t(getenv("TLBANDS") ? atoi(getenv("TLBANDS")) : 4 * threads));
-    bandRows = (rows + bandCount - 1) / bandCount;
+    bandRows = getenv("TLBANDROWS") ? atoi(getenv("TLBANDROWS")) : 4;
     bandCount = (rows + bandRows - 1) / bandRows;
     lightsTotal = count;
     growTo(rects, count);
     growTo(chunkEnd, threads);
     growTo(chunkVisible, threads);
+    growTo(rowCount, size_t(threads) * bandCount);
+    growTo(rowCursor, size_t(threads) * bandCount);
+    growTo(bandStart, bandCount + 1);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
+    const uint32_t bands = bandCount, bh = bandRows;
     auto region = [&](int tid) {
+        auto barrier = [&] { if (threads > 1) pool->barrier(); };
         const size_t i0 = count * size_t(tid) / size_t(threads), i1 = count * size_t(tid + 1) / size_t(threads);
         rectsChunk(lights, i0, i1, f, tid);
-        if (threads > 1) pool->barrier();
+        // Band lists (counting sort; chunk order + ascending slots = ascending light id).
+        uint32_t* bc = rowCount.data() + size_t(tid) * bands;
+        std::fill(bc, bc + bands, 0u);
+        for (size_t e = i0; e < chunkEnd[tid]; ++e)
+            for (uint32_t b = uint32_t(rects[e].ty0) / bh, b1 = uint32_t(rects[e].ty1) / bh; b <= b1; ++b) ++bc[b];
+        barrier();
+        if (tid == 0) {
+            uint32_t pos = 0;
+            for (uint32_t b = 0; b < bands; ++b) {
+                bandStart[b] = pos;
+                for (int c = 0; c < threads; ++c) {
+                    rowCursor[size_t(c) * bands + b] = pos;
+                    pos += rowCount[size_t(c) * bands + b];
+                }
+            }
+            bandStart[bands] = pos;
+            growTo(bandList, pos);
+        }
+        barrier();
+        uint32_t* cur = rowCursor.data() + size_t(tid) * bands;
+        for (size_t e = i0; e < chunkEnd[tid]; ++e)
+            for (uint32_t b = uint32_t(rects[e].ty0) / bh, b1 = uint32_t(rects[e].ty1) / bh; b <= b1; ++b)
+                bandList[cur[b]++] = uint32_t(e);
+        barrier();
         Scratch& sc = scratch[tid];
         for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;)
             processBand(b, sc, f, out, threads);
