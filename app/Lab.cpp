@@ -170,6 +170,12 @@ void Lab::frame(double dt) {
     mTimers.frame.begin(mFrame);
     mRenderer->render(ctx);
     mTargets.resolveAndTonemap(mSettings.exposure);
+    if (mSettings.overlay != "none" && mRenderer->tileHeaderBuffer()) {
+        float scale = float(mSettings.tileDepth);
+        if (mSettings.overlay == "saturation") scale = 64.0f;
+        mTargets.drawOverlay(mSettings.overlay, mRenderer->tileHeaderBuffer(), mFrameUbo.id(), mSettings.overlayOpacity, scale,
+                             mSettings.tileGrid);
+    }
     mTimers.frame.end();
     stats.cpuFrameMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     ++mFrame;

@@ -47,6 +47,8 @@ struct Settings {
     // Run (CLI-only in practice, but presets and sweeps may set them too)
     int frames = 0;                          // headless: frames to render (0 = 1); window: 0 = run until closed
     std::string overlay = "none";
+    float overlayOpacity = 0.6f;
+    bool tileGrid = false;
 
     bool operator==(const Settings&) const = default;
 };

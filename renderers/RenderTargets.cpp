@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 #include "gpu_shared.h"
 
@@ -11,6 +12,12 @@ void RenderTargets::ensure(int w, int h, int samples) {
     if (!mTonemap.valid() && mTonemap.name().empty()) {
         mTonemap = gl::Program("tonemap", {{GL_VERTEX_SHADER, "post/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "post/tonemap.frag"}});
         mTonemap.build();
+        mOverlayCount = gl::Program("overlay: lights per tile", {{GL_VERTEX_SHADER, "post/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "post/overlay.frag"}},
+                                    {{"TL_OVERLAY_SATURATION", "0"}});
+        mOverlaySaturation = gl::Program("overlay: dropped lights per tile", {{GL_VERTEX_SHADER, "post/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "post/overlay.frag"}},
+                                         {{"TL_OVERLAY_SATURATION", "1"}});
+        mOverlayCount.build();
+        mOverlaySaturation.build();
         mEmptyVao = gl::makeVertexArray("fullscreen VAO");
     }
     if (w == mWidth && h == mHeight && samples == mSamples) return;
@@ -63,6 +70,28 @@ void RenderTargets::resolveAndTonemap(float exposure) {
         glDrawArrays(GL_TRIANGLES, 0, 3);
         glBindVertexArray(0);
     }
+}
+
+void RenderTargets::drawOverlay(const std::string& kind, GLuint tileHeaders, GLuint frameUbo, float opacity, float scale, bool grid) {
+    const gl::Program& p = kind == "saturation" ? mOverlaySaturation : mOverlayCount;
+    if (!p.valid() || !tileHeaders) return;
+    gl::DebugGroup g(kind == "saturation" ? "overlay: saturation" : "overlay: light count");
+    glBindFramebuffer(GL_FRAMEBUFFER, mLdrFbo.id());
+    glViewport(0, 0, mWidth, mHeight);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    p.use();
+    glProgramUniform1f(p.id(), 0, opacity);
+    glProgramUniform1f(p.id(), 1, scale);
+    glProgramUniform1i(p.id(), 2, grid ? 1 : 0);
+    glBindBufferBase(GL_UNIFORM_BUFFER, gpu::TL_UBO_FRAME, frameUbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::TL_SSBO_TILE_HEADERS, tileHeaders);
+    glBindVertexArray(mEmptyVao.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glDisable(GL_BLEND);
 }
 
 std::vector<uint8_t> RenderTargets::readLdr() const {

@@ -7,6 +7,8 @@
 #include "GlUtil.h"
 #include "Program.h"
 
+#include <string>
+
 namespace tl {
 
 class RenderTargets {
@@ -22,6 +24,8 @@ public:
 
     // Resolves MSAA (if any) and tone maps hdr -> ldr.
     void resolveAndTonemap(float exposure);
+    // Draws a per-tile heatmap ("count" or "saturation") over the final image.
+    void drawOverlay(const std::string& kind, GLuint tileHeaders, GLuint frameUbo, float opacity, float scale, bool grid);
     // Reads the final image, top row first, RGBA8.
     std::vector<uint8_t> readLdr() const;
     bool reloadShaders() { return mTonemap.reloadIfChanged(); }
@@ -32,7 +36,7 @@ private:
     gl::Framebuffer mHdrFbo, mResolvedFbo, mLdrFbo;
     gl::Texture mHdrColor, mHdrDepth, mResolvedColor, mLdrColor;
     gl::VertexArray mEmptyVao;
-    gl::Program mTonemap;
+    gl::Program mTonemap, mOverlayCount, mOverlaySaturation;
 };
 
 }  // namespace tl

@@ -52,6 +52,9 @@ public:
     virtual std::string shaderErrors() const = 0;
     // Tile lists of the last frame, for the dump and the overlays (tiled renderers only).
     virtual const binning::TileLists* tileLists() const { return nullptr; }
+    // The GPU buffer of per-tile headers uvec4(offset, count, dropped, -) of the last frame
+    // (overlays read it); 0 for renderers without tiles.
+    virtual GLuint tileHeaderBuffer() const { return 0; }
 };
 
 std::vector<std::string> rendererNames();

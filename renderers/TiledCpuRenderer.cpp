@@ -82,6 +82,13 @@ void TiledCpuRenderer::uploadCompact(FrameContext& ctx) {
     ctx.stats.tileMemoryBytes = double(mHeaders.capacity() + mIndices.capacity());
 }
 
+void TiledCpuRenderer::uploadHeadersOnly() {
+    size_t tiles = mLists.count.size();
+    mHeaderData.resize(tiles);
+    for (size_t t = 0; t < tiles; ++t) mHeaderData[t].data = glm::uvec4(mLists.offset[t], mLists.count[t], mLists.dropped[t], 0);
+    mHeaders.upload(mHeaderData.data(), tiles * sizeof(gpu::GpuTileHeader));
+}
+
 void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
     auto t0 = Clock::now();
     int tx = mLists.grid.tilesX, ty = mLists.grid.tilesY;
@@ -124,13 +131,24 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
     ctx.stats.tileMemoryBytes = double(bytes);
 }
 
+GLuint TiledCpuRenderer::tileHeaderBuffer() const {
+    // The texture3d layout uploads no headers; the compact headers are kept current for
+    // overlays either way (cheap: 16 bytes a tile).
+    return mHeaders.id();
+}
+
 void TiledCpuRenderer::render(FrameContext& ctx) {
     gl::DebugGroup g("tiled-cpu");
     binLights(ctx);
     bool tex3d = ctx.settings.cpuLayout == "texture3d";
     {
         gl::DebugGroup u("upload tile lists");
-        if (tex3d) uploadTexture3d(ctx); else uploadCompact(ctx);
+        if (tex3d) {
+            uploadTexture3d(ctx);
+            if (ctx.settings.overlay != "none") uploadHeadersOnly();
+        } else {
+            uploadCompact(ctx);
+        }
     }
     beginScenePasses(ctx);
     mPasses.depthPrepass(ctx);

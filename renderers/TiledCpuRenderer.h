@@ -24,11 +24,13 @@ public:
     bool reloadShaders(bool force) override;
     std::string shaderErrors() const override;
     const binning::TileLists* tileLists() const override { return &mLists; }
+    GLuint tileHeaderBuffer() const override;
 
 private:
     void binLights(FrameContext& ctx);
     void uploadCompact(FrameContext& ctx);
     void uploadTexture3d(FrameContext& ctx);
+    void uploadHeadersOnly();
 
     ScenePasses mPasses;
     gl::Program mShadeCompact, mShadeTex3d;

@@ -9,7 +9,7 @@
 namespace tl::ui {
 namespace {
 
-const char* GROUPS[] = {"Renderer", "Scene", "Lights", "Tiling", "Quality"};
+const char* GROUPS[] = {"Renderer", "Scene", "Lights", "Tiling", "Overlay", "Quality"};
 
 void tooltip(const char* text) {
     if (ImGui::IsItemHovered()) {
@@ -199,6 +199,13 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
                     ImGui::EndCombo();
                 }
                 if (ImGui::Button("Reset camera to bookmark")) req.resetCamera = true;
+            }
+            if (std::string(g) == "Overlay") {
+                ImGui::TextColored(ImVec4(0, 0, 0, 1), "\xe2\x96\xa0");  // not all fonts have it; legend text follows
+                ImGui::SameLine(); ImGui::TextUnformatted("count: black = 0 lights, dark blue -> yellow = up to the tile depth,");
+                ImGui::TextColored(ImVec4(1, 0, 1, 1), "magenta = exactly at the cap"); ImGui::SameLine();
+                ImGui::TextUnformatted(", white = over the cap (dropped)");
+                ImGui::TextColored(ImVec4(1, 0.6f, 0.1f, 1), "saturation: yellow 1 dropped -> red 64+ dropped");
             }
             if (std::string(g) == "Quality") ImGui::Checkbox("render size follows window", &st.matchWindow);
             drawSettingsFields(s, g);
