@@ -22,6 +22,8 @@ constexpr std::array<std::string_view, 2> VARIANT_NAMES = {"thesis", "fast"};
 // Below this many lights the fast variant runs on the calling thread only: waking the pool
 // costs more than binning them.
 constexpr size_t PARALLEL_MIN_LIGHTS = 256;
+// Fast Drop on plain rects: tile rows per band (a band's hot list lines stay in L1/L2).
+constexpr uint32_t BAND_ROWS = 4;
 constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
 
 inline void cpuRelax()
@@ -308,7 +310,6 @@ struct CpuBinner::Impl {
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     uint32_t bandRows = 1, bandCount = 1;
     std::vector<uint32_t> bandStart, bandList;  // rect slots of the lights touching each band
-    size_t lightsTotal = 0;
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
     // thesis
@@ -340,7 +341,7 @@ struct CpuBinner::Impl {
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk);
-    void processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out, int chunks);
+    void processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
 };
@@ -534,13 +535,15 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
     }
 }
 
-// Fast, Drop policy on plain rects (refineRows off or not the sphere method). Two phases:
-//   A  lights in `threads` equal chunks: cull + bounds (sphere: 4 lights per SIMD op), tile
-//      rects stored compacted from the chunk's first light.          | barrier
-//   B  bands of `bandRows` tile rows handed out dynamically; a band scans the rects in id order.
-//      Per light: O(1) on a 2D difference grid (candidates = stored + dropped, exact per tile),
-//      then only the rows of the band that still have a non-full tile, and in each only its
-//      non-full tiles (union-find "next non-full"): saturated tiles and rows cost nothing.
+// Fast, Drop policy on plain rects (refineRows off, or not the sphere method):
+//   A  lights in `threads` equal chunks: cull + bounds (sphere: 4 lights per SIMD op, closed
+//      form, SphereSoa.h), tile rects stored compacted from the chunk's first light; per-chunk
+//      count of rects per band of BAND_ROWS tile rows  | barrier, prefix sums | band lists
+//      (chunk order + ascending slots = ascending id)  | barrier
+//   B  bands handed out dynamically; a band owns its tiles. Per light: O(1) on a 2D difference
+//      grid (candidates = stored + dropped, so dropped stays exact per tile), then only the rows
+//      of the band that still have a non-full tile, in each only its non-full tiles (linear walk,
+//      union-find "next non-full" over full runs): saturated tiles and rows cost nothing.
 void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
                                  int chunk)
 {
@@ -606,7 +609,7 @@ inline uint32_t findLive(uint32_t* next, uint32_t x)
     return x;
 }
 
-void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out, int chunks)
+void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
 {
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX, depth = f.depth, stride = n + 1;
@@ -629,7 +632,6 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
     std::fill(count, count + size_t(nr) * n, 0u);
     uint32_t* indices = out.indices.data() + size_t(r0) * n * depth;
     const int br0 = int(r0), br1 = int(r1) - 1;
-    (void)chunks;
     {
         for (uint32_t e = bandStart[band], eEnd = bandStart[band + 1]; e < eEnd; ++e) {
             const TileRect l = rects[bandList[e]];
@@ -643,12 +645,21 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
                 uint32_t* nx = next + y * stride;
                 uint32_t* cnt = count + y * n;
                 uint32_t* idx = indices + size_t(y) * n * depth;
-                for (uint32_t x = findLive(nx, x0); x <= x1; x = findLive(nx, x + 1)) {
-                    idx[size_t(x) * depth + cnt[x]] = l.id;
-                    if (++cnt[x] == depth) {
+                // Walk x linearly while tiles have room (no load on the loop-carried path); jump
+                // over runs of full tiles with the union-find.
+                for (uint32_t x = findLive(nx, x0); x <= x1;) {
+                    const uint32_t c = cnt[x];
+                    if (c >= depth) {
+                        x = findLive(nx, x);
+                        continue;
+                    }
+                    idx[size_t(x) * depth + c] = l.id;
+                    cnt[x] = c + 1;
+                    if (c + 1 == depth) {
                         nx[x] = x + 1;
                         if (++rowFull[y] == n) rowNext[y] = y + 1;
                     }
+                    ++x;
                 }
             }
         }
@@ -673,10 +684,8 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     const uint32_t rows = f.grid.tilesY;
-    // Bands: enough for dynamic balance (4 per thread), each rescans the rect list.
-    bandRows = getenv("TLBANDROWS") ? atoi(getenv("TLBANDROWS")) : 4;
+    bandRows = std::min(rows, BAND_ROWS);
     bandCount = (rows + bandRows - 1) / bandRows;
-    lightsTotal = count;
     growTo(rects, count);
     growTo(chunkEnd, threads);
     growTo(chunkVisible, threads);
@@ -716,7 +725,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         barrier();
         Scratch& sc = scratch[tid];
         for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;)
-            processBand(b, sc, f, out, threads);
+            processBand(b, sc, f, out);
     };
     if (threads > 1) pool->run(region);
     else region(0);

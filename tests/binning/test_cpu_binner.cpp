@@ -349,3 +349,48 @@ TEST(CpuBinner, BuffersReusedAcrossFrames)
         EXPECT_GE(b.lastMs(), 0.0);
     }
 }
+
+// The fast variant's plain-rect Drop path (SIMD bounds, band lists, 2D difference counts, full-tile
+// skipping) against the thesis loop at equal options (refineRows = false: row refinement is a
+// fast-variant extra the thesis did not have), on scenes big enough to saturate tiles and to run
+// every SIMD lane and tail, for several thread counts and depths.
+TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisSaturated)
+{
+    for (uint32_t tileSize : {16u, 7u}) {
+        const TileGrid g = TileGrid::make(1000, 563, tileSize);
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            const Scene s = test::randomScene(seed * 7919 + tileSize, g, 4003 + int(seed));  // odd: SIMD tail
+            for (auto m : {BoundsMethod::Sphere, BoundsMethod::AabbCorners, BoundsMethod::NaiveCorners}) {
+                for (uint32_t depth : {1u, 16u, 255u}) {
+                    const TileLists a = binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, false));
+                    EXPECT_GT(a.droppedRefs(), 0u);
+                    for (int threads : {1, 2, 3}) {
+                        const TileLists b =
+                            binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
+                        ASSERT_TRUE(test::sameLists(a, b)) << toString(m) << " depth " << depth << " threads "
+                                                           << threads << " seed " << seed << " S " << tileSize;
+                        ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
+                    }
+                }
+            }
+        }
+    }
+}
+
+// Plain rects without drops equal the Unbounded candidate counts: dropped = candidates - kept,
+// tile by tile, also when whole rows saturate (depth 1 on a dense scene).
+TEST(CpuBinnerPolicies, FastPlainRectsDroppedIsExact)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const Scene s = test::randomScene(4242, g, 5000);
+    const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, CpuTilerVariant::Fast, 1, false));
+    for (uint32_t depth : {1u, 3u, 64u}) {
+        const TileLists l = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false));
+        for (uint32_t t = 0; t < g.tileCount(); ++t) {
+            ASSERT_EQ(l.count[t], std::min(all.count[t], depth)) << "tile " << t;
+            ASSERT_EQ(l.dropped[t], all.count[t] - l.count[t]) << "tile " << t;
+            const auto a = all.list(t), k = l.list(t);
+            ASSERT_TRUE(std::equal(k.begin(), k.end(), a.begin())) << "tile " << t;
+        }
+    }
+}
