@@ -92,14 +92,15 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mGrid = binning::TileGrid::make(uint32_t(ctx.targets.width()), uint32_t(ctx.targets.height()), uint32_t(s.tileSize));
     mBounds = uint32_t(binning::parseBoundsMethod(s.bounds).value_or(binning::BoundsMethod::Sphere));
     auto policy = binning::parseOverflowPolicy(s.overflow).value_or(binning::OverflowPolicy::Drop);
-    if (policy == binning::OverflowPolicy::Importance) {
+    if (policy == binning::OverflowPolicy::Importance && mMode == Mode::Atomic) {
         if (!mWarnedImportance) {
-            std::fprintf(stderr, "tilelab: %s: overflow=importance is not implemented on the GPU; using drop\n", name());
+            std::fprintf(stderr, "tilelab: %s: overflow=importance is not implemented by the atomic tiler; using drop\n", name());
             mWarnedImportance = true;
         }
         policy = binning::OverflowPolicy::Drop;
     }
     mUnbounded = policy == binning::OverflowPolicy::Unbounded;
+    mImportance = policy == binning::OverflowPolicy::Importance;
     mDepth = uint32_t(std::max(1, s.tileDepth));
     const uint32_t tiles = mGrid.tileCount();
     const std::string n = name();
@@ -143,8 +144,8 @@ void TiledGpuRenderer::scanTiles() {
 void TiledGpuRenderer::cullOrdered(FrameContext&) {
     const GLuint p = mCull.id();
     if (!mUnbounded) {
-        gl::DebugGroup g("cull: ordered lists, drop");
-        bindCullBuffers(p, TL_PASS_DROP);
+        gl::DebugGroup g(mImportance ? "cull: ordered lists, importance" : "cull: ordered lists, drop");
+        bindCullBuffers(p, mImportance ? TL_PASS_IMPORTANCE : TL_PASS_DROP);
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
         return;
     }
@@ -228,6 +229,8 @@ void TiledGpuRenderer::queueReadback() {
     glCopyNamedBufferSubData(mStats.id(), r.buffer.id(), 0, 0, 16);
     glCopyNamedBufferSubData(mHeaders.id(), r.buffer.id(), 0, 16, GLsizeiptr(tiles * sizeof(GpuTileHeader)));
     r.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    const std::string fenceName = std::string(name()) + ": stats readback fence";
+    glObjectPtrLabel(r.fence, GLsizei(fenceName.size()), fenceName.c_str());
     r.tiles = tiles;
     r.depth = mDepth;
     r.unbounded = mUnbounded;
@@ -290,7 +293,8 @@ const binning::TileLists* TiledGpuRenderer::tileLists() const {
     binning::TileLists& l = mLists;
     l.grid = mGrid;
     l.depth = mDepth;
-    l.policy = mUnbounded ? binning::OverflowPolicy::Unbounded : binning::OverflowPolicy::Drop;
+    l.policy = mUnbounded ? binning::OverflowPolicy::Unbounded
+               : mImportance ? binning::OverflowPolicy::Importance : binning::OverflowPolicy::Drop;
     l.offset.resize(tiles);
     l.count.resize(tiles);
     l.dropped.resize(tiles);

@@ -9,7 +9,7 @@
 //     one workgroup per tile, lights in batches staged through shared memory, a
 //     shared-memory scan of the hit flags places hits: lists in ascending light id,
 //     no global atomics, identical run to run and equal (as sets) to the CPU binner's
-//     with refineRows off. drop: one dispatch; unbounded: count, scan over tiles
+//     with refineRows off. drop / importance: one dispatch; unbounded: count, scan over tiles
 //     (tile_scan.comp, one workgroup), fill.
 //   tiled-gpu-atomic (Mode::Atomic, shaders/tiled/tile_cull_atomic.comp)
 //     the thesis's design: one thread per light, atomicAdd on per-tile counters
@@ -17,8 +17,10 @@
 //     later inserts counted as dropped; tile_clamp.comp writes the headers. Order inside
 //     a tile, and with drop which lights are kept, depend on thread timing.
 //     unbounded: atomic count, scan, atomic fill.
-//   overflow=importance is not implemented on the GPU: both modes fall back to drop and
-//     say so once on stderr (TileLists::policy then reads Drop).
+//   overflow=importance: tiled-gpu keeps each overflowing tile's D most important lights
+//     (CpuBinner's importance without row refinement, ties by ascending id) via a radix
+//     select in shared memory; tiled-gpu-atomic does not implement it: it falls back to
+//     drop and says so once on stderr (its TileLists::policy then reads Drop).
 //
 // Unbounded lists have a GPU-side capacity (no CPU readback in the frame): a tile that
 // would run past it keeps what fits and counts the rest as dropped; the capacity grows
@@ -79,6 +81,7 @@ private:
     uint32_t mBounds = 0;          // TL_BOUNDS_*
     uint32_t mDepth = 1;
     bool mUnbounded = false;
+    bool mImportance = false;      // ordered mode only
     bool mWarnedImportance = false;
     // GPU lists and scratch.
     gl::Buffer mHeaders, mIndices, mCounts, mCursors, mStats;

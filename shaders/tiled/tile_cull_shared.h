@@ -31,6 +31,7 @@ TL_CONST uint TL_BOUNDS_NAIVE_CORNERS = 2u;
 TL_CONST uint TL_PASS_DROP = 0u;           // fixed-depth lists, keep the first D
 TL_CONST uint TL_PASS_COUNT = 1u;          // unbounded, pass 1: count per tile
 TL_CONST uint TL_PASS_FILL = 2u;           // unbounded, pass 3: write at the scanned offsets
+TL_CONST uint TL_PASS_IMPORTANCE = 3u;     // fixed-depth lists, keep the D most important (ordered only)
 
 TL_NAMESPACE_END
 

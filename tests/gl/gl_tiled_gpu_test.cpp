@@ -1,0 +1,410 @@
+// tiled-gpu and tiled-gpu-atomic (TiledGpuRenderer) against the CPU binner and forward:
+//   - tiled-gpu lists equal the CPU's (refineRows off, same bounds method) as sets, with
+//     the same dropped counts, over random light sets, cameras, tile sizes and depths;
+//     the few entries allowed to differ must belong to lights whose pixel rect edge lies
+//     within a hair of a tile edge (float maths on two processors)
+//   - tiled-gpu lists are identical run to run (ascending ids, no atomics)
+//   - tiled-gpu-atomic lists equal the CPU's as sets when nothing drops, and keep
+//     min(total, D) per tile with the same dropped counts when lights drop
+//   - images equal forward within 1/255 when nothing drops
+//   - overflow=importance: tiled-gpu matches the CPU's selection; tiled-gpu-atomic falls
+//     back to drop (its lists say Drop); stats arrive delayed
+// Small sizes (160 x 96) and the test room keep llvmpipe fast.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "CpuBinner.h"
+#include "GlTestEnv.h"
+#include "ScreenBounds.h"
+#include "TileGrid.h"
+
+using namespace tl;
+
+namespace {
+
+constexpr int W = 160, H = 96;
+
+Settings baseSettings(const std::string& renderer) {
+    Settings s;
+    s.scene = "atrium";
+    s.renderer = renderer;
+    s.width = W;
+    s.height = H;
+    s.lights = 1;
+    s.tileSize = 16;
+    s.tileDepth = 4096;
+    s.transparency = true;
+    return s;
+}
+
+// A Lab showing the test room with the given lights and camera.
+struct RoomLab {
+    bool context = (test::glContext(), true);   // before Lab's constructor makes GL objects
+    Lab lab;
+    explicit RoomLab(const Settings& s) {
+        EXPECT_EQ(lab.apply(s), "");
+        lab.useScene(test::makeTestRoom());
+    }
+    void set(const Settings& s, std::vector<Light> lights, const Camera* cam) {
+        EXPECT_EQ(lab.apply(s), "");
+        lab.useLights(std::move(lights));
+        if (cam) {
+            lab.camera().position = cam->position;
+            lab.camera().yawDeg = cam->yawDeg;
+            lab.camera().pitchDeg = cam->pitchDeg;
+        }
+    }
+    binning::TileLists renderLists() {
+        lab.frame(0);
+        const binning::TileLists* l = lab.renderer().tileLists();
+        EXPECT_NE(l, nullptr);
+        return l ? *l : binning::TileLists{};
+    }
+};
+
+std::vector<Light> roomLights(uint32_t count, uint32_t seed, float rMin, float rMax,
+                              LightDistribution d = LightDistribution::Uniform) {
+    auto scene = test::makeTestRoom();
+    LightParams p;
+    p.count = count;
+    p.radiusMin = rMin;
+    p.radiusMax = rMax;
+    p.distribution = d;
+    p.seed = seed;
+    return generateLights(*scene, p);
+}
+
+binning::TileLists cpuLists(Lab& lab, const Settings& s) {
+    binning::BinningOptions o;
+    o.bounds = binning::parseBoundsMethod(s.bounds).value();
+    o.overflow = binning::parseOverflowPolicy(s.overflow).value();
+    o.tileDepth = uint32_t(s.tileDepth);
+    o.refineRows = false;                   // the GPU tilers test whole rects
+    o.variant = binning::CpuTilerVariant::Fast;
+    binning::CpuBinner b;
+    b.setOptions(o);
+    binning::TileLists out;
+    b.bin(lab.lightsWorld(), lab.viewMatrix(), lab.projMatrix(),
+          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out);
+    return out;
+}
+
+// True when light `id`'s pixel rect (or its frustum cull) is within a hair of deciding
+// differently for tile t: an edge within `eps` pixels of a tile boundary.
+bool nearTileEdge(Lab& lab, const Settings& s, uint32_t id) {
+    const glm::vec4 L = lab.lightsWorld()[id];
+    auto v = binning::ViewSetup::make(lab.viewMatrix(), lab.projMatrix(), glm::vec2(s.width, s.height));
+    const glm::vec4 r = binning::screenBounds(binning::parseBoundsMethod(s.bounds).value(), L, v);
+    const float S = float(s.tileSize), eps = 0.02f;
+    auto near = [&](float x) { return std::abs(x - std::round(x / S) * S) < eps || std::abs(x - float(s.width)) < eps ||
+                                      std::abs(x - float(s.height)) < eps; };
+    if (!binning::sphereInFrustum(L, v)) return true;   // cull boundary: the rect is empty anyway
+    return near(r.x) || near(r.y) || near(r.z) || near(r.w);
+}
+
+struct ListDiff {
+    uint64_t refs = 0;        // CPU entries (kept + dropped)
+    uint64_t differing = 0;   // entries in one kept set and not the other, plus dropped mismatch
+    uint64_t notNearEdge = 0; // differing entries whose light is not near a tile edge
+    std::string first;        // description of the first difference
+};
+
+// Compares as sets per tile. `keptAsSets`: the kept lists must match (ordered tiler, or
+// nothing dropped); otherwise only counts and dropped counts are compared.
+ListDiff compareLists(const binning::TileLists& gpu, const binning::TileLists& cpu, Lab& lab, const Settings& s,
+                      bool keptAsSets = true) {
+    ListDiff d;
+    EXPECT_EQ(gpu.grid, cpu.grid);
+    EXPECT_EQ(gpu.count.size(), cpu.count.size());
+    if (gpu.count.size() != cpu.count.size()) return d;
+    for (uint32_t t = 0; t < cpu.count.size(); ++t) {
+        d.refs += cpu.count[t] + cpu.dropped[t];
+        auto note = [&](const std::string& what) {
+            if (d.first.empty()) d.first = "tile " + std::to_string(t) + ": " + what;
+        };
+        if (keptAsSets) {
+            auto gl = gpu.list(t), cl = cpu.list(t);
+            std::set<uint32_t> g(gl.begin(), gl.end()), c(cl.begin(), cl.end());
+            EXPECT_EQ(g.size(), gl.size()) << "duplicate ids in GPU tile " << t;
+            for (uint32_t id : g) {
+                if (c.count(id)) continue;
+                ++d.differing;
+                if (!nearTileEdge(lab, s, id)) ++d.notNearEdge;
+                note("GPU has extra light " + std::to_string(id));
+            }
+            for (uint32_t id : c) {
+                if (g.count(id)) continue;
+                ++d.differing;
+                if (!nearTileEdge(lab, s, id)) ++d.notNearEdge;
+                note("GPU misses light " + std::to_string(id));
+            }
+        } else if (gpu.count[t] != cpu.count[t]) {
+            d.differing += uint64_t(std::abs(int64_t(gpu.count[t]) - int64_t(cpu.count[t])));
+            note("count " + std::to_string(gpu.count[t]) + " vs " + std::to_string(cpu.count[t]));
+        }
+        if (gpu.dropped[t] != cpu.dropped[t]) {
+            d.differing += uint64_t(std::abs(int64_t(gpu.dropped[t]) - int64_t(cpu.dropped[t])));
+            note("dropped " + std::to_string(gpu.dropped[t]) + " vs " + std::to_string(cpu.dropped[t]));
+        }
+    }
+    return d;
+}
+
+void expectAgree(const ListDiff& d, const std::string& what) {
+    EXPECT_LE(double(d.differing), 0.001 * double(d.refs)) << what << ": " << d.differing << " of " << d.refs
+                                                           << " entries differ; first: " << d.first;
+    EXPECT_EQ(d.notNearEdge, 0u) << what << ": differences for lights not near a tile edge; first: " << d.first;
+}
+
+// Cameras: the bench bookmark and random ones inside the room (some lights then hold the
+// camera or cross the near plane).
+std::vector<Camera> cameras(uint32_t seed, int n) {
+    std::vector<Camera> out;
+    Camera bench;
+    bench.setBookmark(test::makeTestRoom()->bookmarks[0]);
+    out.push_back(bench);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> x(-8.5f, 8.5f), y(0.5f, 5.0f), yaw(-180.0f, 180.0f), pitch(-35.0f, 35.0f);
+    for (int i = 0; i < n; ++i) {
+        Camera c = bench;
+        c.position = {x(rng), y(rng), x(rng)};
+        c.yawDeg = yaw(rng);
+        c.pitchDeg = pitch(rng);
+        out.push_back(c);
+    }
+    return out;
+}
+
+std::string describe(const Settings& s, int cam, uint32_t seed) {
+    return "bounds=" + s.bounds + " overflow=" + s.overflow + " S=" + std::to_string(s.tileSize) +
+           " D=" + std::to_string(s.tileDepth) + " lights=" + std::to_string(s.lights) + " seed=" + std::to_string(seed) +
+           " camera#" + std::to_string(cam);
+}
+
+}  // namespace
+
+// The ordered tiler against the CPU binner: sets and dropped counts, many configurations.
+TEST(TiledGpu, ListsMatchCpuAsSets) {
+    const int errorsBefore = gl::debugErrorCount();   // process-wide: other tests provoke errors
+    Settings s = baseSettings("tiled-gpu");
+    RoomLab room(s);
+    const int sizes[] = {8, 16, 13};
+    const char* bounds[] = {"sphere", "aabb-corners", "naive-corners"};
+    int cases = 0;
+    uint64_t anyDropped = 0;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        const uint32_t count = 60 + 90 * seed;   // 150, 240, 330: more than one shared-memory batch
+        auto lights = roomLights(count, seed, 1.0f, 4.0f, seed == 2 ? LightDistribution::Clusters : LightDistribution::Uniform);
+        auto cams = cameras(seed, 2);
+        for (size_t ci = 0; ci < cams.size(); ++ci) {
+            for (int bi = 0; bi < 3; ++bi) {
+                s.bounds = bounds[bi];
+                s.tileSize = sizes[(seed + ci + bi) % 3];
+                // Depths: unlimited, tight (drops), and unbounded lists.
+                const int variant = int(seed + ci * 2 + bi) % 3;
+                s.overflow = variant == 2 ? "unbounded" : "drop";
+                s.tileDepth = variant == 1 ? 5 + int(seed) * 3 : 4096;
+                s.lights = int(count);
+                room.set(s, lights, &cams[ci]);
+                binning::TileLists gpu = room.renderLists();
+                binning::TileLists cpu = cpuLists(room.lab, s);
+                ASSERT_GT(cpu.totalRefs(), 0u) << describe(s, int(ci), seed);
+                EXPECT_EQ(gpu.visibleLights, cpu.visibleLights) << describe(s, int(ci), seed);
+                EXPECT_EQ(gpu.policy, cpu.policy);
+                expectAgree(compareLists(gpu, cpu, room.lab, s), describe(s, int(ci), seed));
+                // Ascending ids within each tile.
+                for (uint32_t t = 0; t < gpu.count.size(); ++t) {
+                    auto l = gpu.list(t);
+                    EXPECT_TRUE(std::is_sorted(l.begin(), l.end())) << "tile " << t << " " << describe(s, int(ci), seed);
+                }
+                anyDropped += cpu.droppedRefs();
+                ++cases;
+            }
+        }
+    }
+    EXPECT_GT(anyDropped, 0u) << "the tight depths should drop somewhere";
+    EXPECT_EQ(cases, 27);
+    EXPECT_EQ(gl::debugErrorCount(), errorsBefore) << "GL errors reported by KHR_debug";
+}
+
+TEST(TiledGpu, ListsIdenticalRunToRun) {
+    Settings s = baseSettings("tiled-gpu");
+    s.tileSize = 13;
+    s.tileDepth = 6;
+    s.lights = 300;
+    auto lights = roomLights(300, 11, 1.0f, 4.0f, LightDistribution::Clusters);
+    for (const char* overflow : {"drop", "unbounded"}) {
+        s.overflow = overflow;
+        RoomLab a(s), b(s);
+        a.set(s, lights, nullptr);
+        b.set(s, lights, nullptr);
+        binning::TileLists l1 = a.renderLists(), l2 = a.renderLists(), l3 = b.renderLists();
+        ASSERT_GT(l1.totalRefs(), 0u);
+        if (s.overflow == "drop") {
+            EXPECT_GT(l1.droppedRefs(), 0u);
+        }
+        for (const binning::TileLists* o : {&l2, &l3}) {
+            EXPECT_EQ(l1.offset, o->offset) << overflow;
+            EXPECT_EQ(l1.count, o->count) << overflow;
+            EXPECT_EQ(l1.dropped, o->dropped) << overflow;
+            EXPECT_EQ(l1.indices, o->indices) << overflow;
+        }
+    }
+}
+
+TEST(TiledGpuAtomic, ListsMatchCpuAsSetsWhenNothingDrops) {
+    Settings s = baseSettings("tiled-gpu-atomic");
+    RoomLab room(s);
+    const int sizes[] = {8, 16, 13};
+    int i = 0;
+    for (uint32_t seed = 4; seed <= 5; ++seed) {
+        auto lights = roomLights(200, seed, 1.0f, 4.0f);
+        auto cams = cameras(seed, 1);
+        for (size_t ci = 0; ci < cams.size(); ++ci) {
+            for (const char* overflow : {"drop", "unbounded"}) {
+                s.overflow = overflow;
+                s.tileSize = sizes[i++ % 3];
+                s.bounds = i % 2 ? "sphere" : "aabb-corners";
+                s.tileDepth = 4096;
+                s.lights = 200;
+                room.set(s, lights, &cams[ci]);
+                binning::TileLists gpu = room.renderLists();
+                binning::TileLists cpu = cpuLists(room.lab, s);
+                ASSERT_EQ(cpu.droppedRefs(), 0u);
+                EXPECT_EQ(gpu.droppedRefs(), 0u);
+                EXPECT_EQ(gpu.visibleLights, cpu.visibleLights);
+                expectAgree(compareLists(gpu, cpu, room.lab, s), describe(s, int(ci), seed));
+            }
+        }
+    }
+}
+
+// With drops the kept subset depends on thread timing; the counts must not.
+TEST(TiledGpuAtomic, DropCountsMatchCpu) {
+    Settings s = baseSettings("tiled-gpu-atomic");
+    s.tileSize = 16;
+    s.tileDepth = 4;
+    s.lights = 300;
+    RoomLab room(s);
+    room.set(s, roomLights(300, 9, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
+    binning::TileLists gpu = room.renderLists();
+    binning::TileLists cpu = cpuLists(room.lab, s);
+    ASSERT_GT(cpu.droppedRefs(), 0u);
+    expectAgree(compareLists(gpu, cpu, room.lab, s, false), "atomic drop counts");
+    for (uint32_t t = 0; t < gpu.count.size(); ++t) {
+        EXPECT_LE(gpu.count[t], s.tileDepth);
+        auto l = gpu.list(t);
+        for (uint32_t id : l) EXPECT_LT(id, 300u);
+    }
+}
+
+// Image equals forward within 1/255 when nothing drops: both GPU tilers, drop and unbounded,
+// MSAA 1 and 4 (with the blended banner).
+TEST(TiledGpu, ImageMatchesForwardWhenNothingDrops) {
+    auto lights = roomLights(120, 7, 1.5f, 3.5f);
+    auto renderImage = [&](Settings s) {
+        RoomLab room(s);
+        room.set(s, lights, nullptr);
+        room.lab.frame(0);
+        auto img = room.lab.targets().readLdr();
+        if (const binning::TileLists* l = room.lab.renderer().tileLists()) {
+            EXPECT_EQ(l->droppedRefs(), 0u) << s.renderer;
+            EXPECT_GT(l->totalRefs(), 0u) << s.renderer;
+        }
+        return img;
+    };
+    for (int msaa : {1, 4}) {
+        Settings s = baseSettings("forward");
+        s.msaa = msaa;
+        s.lights = 120;
+        auto ref = renderImage(s);
+        for (const char* r : {"tiled-gpu", "tiled-gpu-atomic"}) {
+            for (const char* overflow : {"drop", "unbounded"}) {
+                if (msaa > 1 && std::string(overflow) == "unbounded") continue;
+                s.renderer = r;
+                s.overflow = overflow;
+                s.tileSize = msaa > 1 ? 16 : 13;
+                auto img = renderImage(s);
+                auto d = test::diffImages(ref, img, 1);
+                EXPECT_EQ(d.differing, 0) << r << " " << overflow << " msaa " << msaa << " max diff " << d.maxDiff;
+            }
+        }
+    }
+}
+
+// Importance on the ordered tiler: the CPU's selection (refineRows off), as sets.
+TEST(TiledGpu, ImportanceMatchesCpu) {
+    Settings s = baseSettings("tiled-gpu");
+    s.overflow = "importance";
+    s.lights = 300;
+    RoomLab room(s);
+    const int sizes[] = {8, 16, 13};
+    const char* bounds[] = {"sphere", "aabb-corners", "naive-corners"};
+    auto lights = roomLights(300, 3, 1.5f, 4.0f, LightDistribution::Clusters);
+    auto cams = cameras(21, 1);
+    for (size_t ci = 0; ci < cams.size(); ++ci) {
+        for (int bi = 0; bi < 3; ++bi) {
+            s.bounds = bounds[bi];
+            s.tileSize = sizes[(ci + bi) % 3];
+            s.tileDepth = 3 + int(bi) * 4;
+            room.set(s, lights, &cams[ci]);
+            binning::TileLists gpu = room.renderLists();
+            binning::TileLists cpu = cpuLists(room.lab, s);
+            EXPECT_EQ(gpu.policy, binning::OverflowPolicy::Importance);
+            ASSERT_GT(cpu.droppedRefs(), 0u) << describe(s, int(ci), 3);
+            ListDiff d = compareLists(gpu, cpu, room.lab, s);
+            // Selection compares importances computed on two processors: near-ties may flip,
+            // so only the 0.1% budget applies here (not the tile-edge rule).
+            EXPECT_LE(double(d.differing), 0.001 * double(d.refs)) << describe(s, int(ci), 3) << ": " << d.differing
+                                                                   << " of " << d.refs << "; first: " << d.first;
+            for (uint32_t t = 0; t < gpu.count.size(); ++t) {
+                auto l = gpu.list(t);
+                EXPECT_TRUE(std::is_sorted(l.begin(), l.end()));
+            }
+        }
+    }
+}
+
+TEST(TiledGpuAtomic, ImportanceFallsBackToDrop) {
+    Settings s = baseSettings("tiled-gpu-atomic");
+    s.overflow = "importance";
+    s.tileDepth = 3;
+    s.lights = 200;
+    RoomLab room(s);
+    room.set(s, roomLights(200, 3, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
+    binning::TileLists gpu = room.renderLists();
+    EXPECT_EQ(gpu.policy, binning::OverflowPolicy::Drop) << "the fallback must show in the lists";
+    Settings d = s;
+    d.overflow = "drop";
+    binning::TileLists cpu = cpuLists(room.lab, d);
+    ASSERT_GT(cpu.droppedRefs(), 0u);
+    expectAgree(compareLists(gpu, cpu, room.lab, d, false), "importance -> drop (counts)");
+}
+
+// Stats come from a delayed readback: NaN at first, then the lists' numbers (static scene).
+TEST(TiledGpu, StatsArriveDelayed) {
+    Settings s = baseSettings("tiled-gpu");
+    s.tileDepth = 4;
+    s.lights = 200;
+    RoomLab room(s);
+    room.set(s, roomLights(200, 5, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
+    int got = -1;
+    for (int f = 0; f < 12 && got < 0; ++f) {
+        room.lab.frame(0);
+        if (!std::isnan(room.lab.history().back().stats.visibleLights)) got = f;
+    }
+    ASSERT_GE(got, 0) << "no stats readback arrived in 12 frames";
+    EXPECT_GT(got, 0) << "stats of frame 0 cannot be known in frame 0 without a stall";
+    const FrameStats& st = room.lab.history().back().stats;
+    const binning::TileLists* l = room.lab.renderer().tileLists();
+    ASSERT_NE(l, nullptr);
+    EXPECT_EQ(st.visibleLights, double(l->visibleLights));
+    EXPECT_EQ(st.maxTileLights, double(l->maxCount()));
+    EXPECT_DOUBLE_EQ(st.meanTileLights, l->meanCount());
+    EXPECT_EQ(st.saturatedTiles, double(l->saturatedTiles()));
+    EXPECT_EQ(st.droppedRefs, double(l->droppedRefs()));
+}
