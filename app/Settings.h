@@ -18,7 +18,7 @@ struct Settings {
     std::string camera = "bench";            // a bookmark of the scene
     float fitTo = 0.0f;                      // glTF: scale so the largest extent is this (0 = as is)
     // Renderer
-    std::string renderer = "tiled-cpu";
+    std::string renderer = "tiled-gpu";      // the default: per-tile compute culling
     // Lights
     int lights = 1024;
     float lightRadius = 0.0f;                // 0 = the scene's suggested radius

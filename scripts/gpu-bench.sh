@@ -9,7 +9,7 @@ BIN="$1/tilelab-headless"; OUT="$2"; SPONZA="${3:-}"; FRAMES="${4:-60}"
 export TILELAB_SHADER_DIR="$(cd "$(dirname "$0")/.." && pwd)/shaders"
 mkdir -p "$OUT"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$OUT/gpu.txt" 2>/dev/null || true
-RENDERERS="${RENDERERS:-forward tiled-cpu}"
+RENDERERS="${RENDERERS:-forward tiled-cpu tiled-gpu tiled-gpu-atomic}"
 LIGHTS="${LIGHTS:-256 1024 4096}"
 SCENES="${SCENES:-atrium sponza landscape}"
 for scene in $SCENES; do
@@ -17,7 +17,8 @@ for scene in $SCENES; do
   if [ "$scene" = sponza ]; then [ -n "$SPONZA" ] || continue; sarg="$SPONZA"; extra="--light-radius 2.4"; fi
   for r in $RENDERERS; do
     for n in $LIGHTS; do
-      for layout in ${LAYOUTS:-compact}; do
+      layouts=compact; [ "$r" = tiled-cpu ] && layouts="${LAYOUTS:-compact texture3d}"
+      for layout in $layouts; do
         tag="$scene-$r-$layout-$n"
         "$BIN" --headless --scene "$sarg" $extra --renderer "$r" --cpu-layout "$layout" --lights "$n" \
                --width 1920 --height 1080 --tile-size ${TILE:-16} --tile-depth ${DEPTH:-256} --frames "$FRAMES" \
