@@ -111,6 +111,13 @@ void Lab::useScene(std::unique_ptr<SceneData> scene) {
     mCamera.farPlane = mScene->farPlane;
 }
 
+void Lab::saveBookmark(const std::string& name) {
+    CameraBookmark b = mCamera.bookmark(name);
+    for (CameraBookmark& e : mScene->bookmarks)
+        if (e.name == name) { e = b; return; }
+    mScene->bookmarks.push_back(b);
+}
+
 void Lab::useLights(std::vector<Light> lights) {
     mLights = std::move(lights);
     uploadLights();

@@ -39,6 +39,8 @@ public:
     // Tests and tools: replace the scene / the lights directly (settings.scene is kept as a label).
     void useScene(std::unique_ptr<SceneData> scene);
     void useLights(std::vector<Light> lights);
+    // Saves the current camera as a bookmark of the scene (replaces one of the same name).
+    void saveBookmark(const std::string& name);
 
     // Renders one frame into targets().ldr. dt = seconds since the last frame.
     void frame(double dt);

@@ -12,7 +12,13 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include "Lab.h"
+#include "ScreenBounds.h"
+#include "TileGrid.h"
 #include "LabUi.h"
 #include "Run.h"
 #include "Window.h"
@@ -69,6 +75,89 @@ void cameraInput(GLFWwindow* w, Camera& cam, double dt, const SceneData& scene) 
     }
 }
 
+// Tile under the cursor, the pinned tile's light rectangles, the histogram — from the lists
+// of the last frame. GPU tilers read their lists back (a stall) only when asked.
+void inspectTiles(GLFWwindow* w, Lab& lab, ui::UiState& ui, int fbw, int fbh) {
+    ui.hovered.valid = false;
+    ui.summary.valid = false;
+    bool cpuLists = lab.settings().renderer == "tiled-cpu";
+    if (!cpuLists && !ui.readBackGpuLists) { ui.pinned.valid = false; return; }
+    const binning::TileLists* L = lab.renderer().tileLists();
+    if (!L || L->count.empty()) { ui.pinned.valid = false; return; }
+    const auto& g = L->grid;
+    // Histogram: 32 bins up to the largest count.
+    uint32_t maxc = std::max<uint32_t>(L->maxCount(), 1);
+    int bins = 32, bw = int((maxc + bins) / bins);
+    ui.summary.histogram.assign(size_t(bins), 0);
+    ui.summary.binWidth = bw;
+    for (uint32_t c : L->count) ui.summary.histogram[std::min<size_t>(c / bw, size_t(bins - 1))]++;
+    ui.summary.tiles = int(g.tileCount());
+    ui.summary.saturated = int(L->saturatedTiles());
+    ui.summary.overflowed = int(L->overflowedTiles());
+    ui.summary.valid = true;
+
+    int winW, winH;
+    glfwGetWindowSize(w, &winW, &winH);
+    double mx, my;
+    glfwGetCursorPos(w, &mx, &my);
+    float sx = float(g.width) / float(std::max(winW, 1)), sy = float(g.height) / float(std::max(winH, 1));
+    int px = int(mx * sx), py = int(g.height) - 1 - int(my * sy);
+    auto fill = [&](ui::TileInfo& t, uint32_t tx, uint32_t ty) {
+        t.valid = true;
+        t.tx = int(tx); t.ty = int(ty);
+        t.index = int(g.index(tx, ty));
+        t.count = int(L->count[t.index]);
+        t.dropped = int(L->dropped[t.index]);
+        t.depth = L->policy == binning::OverflowPolicy::Unbounded ? 0 : int(L->depth);
+        auto list = L->list(uint32_t(t.index));
+        t.firstIds.assign(list.begin(), list.begin() + std::min<size_t>(16, list.size()));
+    };
+    if (px >= 0 && py >= 0 && px < int(g.width) && py < int(g.height)) {
+        fill(ui.hovered, uint32_t(px) / g.tileSize, uint32_t(py) / g.tileSize);
+        ImGuiIO& io = ImGui::GetIO();
+        if (!io.WantCaptureMouse && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) ui.pinned = ui.hovered;
+    }
+    if (ui.pinned.valid) {
+        if (ui.pinned.tx >= int(g.tilesX) || ui.pinned.ty >= int(g.tilesY)) { ui.pinned.valid = false; return; }
+        fill(ui.pinned, uint32_t(ui.pinned.tx), uint32_t(ui.pinned.ty));
+        ui.pinned.lightRects.clear();
+        auto method = binning::parseBoundsMethod(lab.settings().bounds).value_or(binning::BoundsMethod::Sphere);
+        auto v = binning::ViewSetup::make(lab.viewMatrix(), lab.projMatrix(), glm::vec2(g.width, g.height));
+        auto list = L->list(uint32_t(ui.pinned.index));
+        float kx = float(fbw) / float(g.width), ky = float(fbh) / float(g.height);
+        float wx = float(winW) / float(std::max(fbw, 1)), wy = float(winH) / float(std::max(fbh, 1));
+        for (size_t i = 0; i < list.size() && i < 256; ++i) {
+            glm::vec4 r = binning::screenBounds(method, lab.lightsWorld()[list[i]], v);
+            if (!(r.x <= r.z && r.y <= r.w)) continue;
+            ui.pinned.lightRects.push_back({r.x * kx * wx, (float(g.height) - r.w) * ky * wy, r.z * kx * wx,
+                                            (float(g.height) - r.y) * ky * wy});
+        }
+        // The pinned tile itself, in white.
+        glm::vec4 tr = g.tilePixelRect(uint32_t(ui.pinned.tx), uint32_t(ui.pinned.ty));
+        ImGui::GetBackgroundDrawList()->AddRect(ImVec2(tr.x * kx * wx, (float(g.height) - tr.w) * ky * wy),
+                                                ImVec2(tr.z * kx * wx, (float(g.height) - tr.y) * ky * wy),
+                                                IM_COL32(255, 255, 255, 255), 0, 0, 2.0f);
+    }
+}
+
+std::string writeRecording(Lab& lab, const std::string& folder, size_t first) {
+    lab.finishTimings();
+    const auto& h = lab.history();
+    std::vector<FrameRecord> rows(h.begin() + long(std::min(first, h.size())), h.end());
+    std::string base = folder + "/" + timestampedName(lab.settings(), "");
+    base = base.substr(0, base.size() - 4);   // drop ".png"
+    if (std::string e = writeCsv(base + ".csv", rows); !e.empty()) return e;
+    nlohmann::json j;
+    j["settings"] = toJson(lab.settings());
+    j["gpu"] = (const char*)glGetString(GL_RENDERER);
+    j["driver"] = (const char*)glGetString(GL_VERSION);
+    j["frames"] = rows.size();
+    std::ofstream out(base + ".json");
+    out << j.dump(2);
+    if (!out) return "cannot write '" + base + ".json'";
+    return "saved " + base + ".csv and .json (" + std::to_string(rows.size()) + " frames)";
+}
+
 }  // namespace
 
 int runWindowed(const CliResult& cli) {
@@ -118,6 +207,26 @@ int runWindowed(const CliResult& cli) {
             if (!ui.pauseGraphs) frozen = recent;
 
             if (req.loadScene) pending.scene = ui.scenePath;
+            if (req.savePreset) {
+                std::ofstream out(ui.presetPath);
+                out << toJson(lab.settings()).dump(2) << "\n";
+                ui.messageIsError = !out;
+                ui.message = out ? std::string("saved preset ") + ui.presetPath : std::string("cannot write '") + ui.presetPath + "'";
+            }
+            if (req.loadPreset) {
+                Settings p = pending;
+                std::string e = loadSettingsFile(ui.presetPath, p);
+                ui.messageIsError = !e.empty();
+                ui.message = e.empty() ? std::string("loaded preset ") + ui.presetPath : e;
+                if (e.empty()) { ui.matchWindow = false; pending = p; }
+            }
+            if (req.saveBookmark) {
+                lab.saveBookmark(ui.bookmarkName);
+                ui.message = std::string("saved camera bookmark '") + ui.bookmarkName + "'";
+                ui.messageIsError = false;
+            }
+            static size_t recordStart = 0;
+            if (req.startRecording) { recordStart = lab.history().size(); ui.recordingLeft = ui.recordFrames; }
             if (req.resetCamera) {
                 if (const CameraBookmark* b = lab.scene().bookmark(pending.camera)) lab.camera().setBookmark(*b);
             }
@@ -135,6 +244,13 @@ int runWindowed(const CliResult& cli) {
 
             cameraInput(win->handle(), lab.camera(), dt, lab.scene());
             lab.frame(dt);
+            if (ui.recordingLeft > 0 && --ui.recordingLeft == 0) {
+                std::string m = writeRecording(lab, ui.outFolder, recordStart);
+                ui.messageIsError = m.rfind("saved", 0) != 0;
+                ui.message = m;
+            }
+            inspectTiles(win->handle(), lab, ui, fbw, fbh);
+            ui::drawTileInspector(ui);
 
             // Final image, scaled to the window.
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -145,7 +261,7 @@ int runWindowed(const CliResult& cli) {
                                    fbh, GL_COLOR_BUFFER_BIT, GL_LINEAR);
             bool f12 = glfwGetKey(win->handle(), GLFW_KEY_F12) == GLFW_PRESS;
             if (req.screenshot || (f12 && !f12Prev)) {
-                std::string name = timestampedName(lab.settings(), "");
+                std::string name = std::string(ui.outFolder) + "/" + timestampedName(lab.settings(), "");
                 auto px = lab.targets().readLdr();
                 std::string e = writePng(name, lab.targets().width(), lab.targets().height(), px);
                 ui.message = e.empty() ? "saved " + name : e;
@@ -154,7 +270,7 @@ int runWindowed(const CliResult& cli) {
             f12Prev = f12;
             win->endUi();
             if (req.screenshotUi) {
-                std::string name = timestampedName(lab.settings(), "-ui");
+                std::string name = std::string(ui.outFolder) + "/" + timestampedName(lab.settings(), "-ui");
                 std::string e = writePng(name, fbw, fbh, readDefaultFramebuffer(fbw, fbh));
                 ui.message = e.empty() ? "saved " + name : e;
                 ui.messageIsError = !e.empty();

@@ -144,7 +144,55 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
     ImGui::Checkbox("pause", &st.pauseGraphs);
 }
 
+void drawHistogram(const TileSummary& t) {
+    if (!t.valid || t.histogram.empty()) { ImGui::TextDisabled("(no tile lists this frame)"); return; }
+    int maxv = 1;
+    for (int v : t.histogram) maxv = std::max(maxv, v);
+    ImVec2 size(ImGui::GetContentRegionAvail().x, 90);
+    ImVec2 p0 = ImGui::GetCursorScreenPos();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(20, 20, 24, 255));
+    float bw = size.x / float(t.histogram.size());
+    for (size_t i = 0; i < t.histogram.size(); ++i) {
+        float h = (size.y - 12) * float(t.histogram[i]) / float(maxv);
+        dl->AddRectFilled(ImVec2(p0.x + bw * i, p0.y + size.y - 12 - h), ImVec2(p0.x + bw * (i + 1) - 1, p0.y + size.y - 12),
+                          IM_COL32(90, 170, 255, 255));
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "0");
+    dl->AddText(ImVec2(p0.x, p0.y + size.y - 12), IM_COL32(170, 170, 170, 255), buf);
+    std::snprintf(buf, sizeof buf, "%d lights/tile", int(t.histogram.size()) * t.binWidth);
+    dl->AddText(ImVec2(p0.x + size.x - ImGui::CalcTextSize(buf).x, p0.y + size.y - 12), IM_COL32(170, 170, 170, 255), buf);
+    ImGui::InvisibleButton("histogram", size);
+    if (ImGui::IsItemHovered()) {
+        size_t i = size_t(std::clamp((ImGui::GetIO().MousePos.x - p0.x) / bw, 0.0f, float(t.histogram.size() - 1)));
+        ImGui::SetTooltip("%d-%d lights: %d tiles", int(i) * t.binWidth, int(i + 1) * t.binWidth - 1, t.histogram[i]);
+    }
+    ImGui::Text("tiles %d, at the cap %d (%.1f%%), dropping lights %d (%.1f%%)", t.tiles, t.saturated,
+                100.0 * t.saturated / std::max(t.tiles, 1), t.overflowed, 100.0 * t.overflowed / std::max(t.tiles, 1));
+}
+
 }  // namespace
+
+void drawTileInspector(const UiState& st) {
+    ImDrawList* bg = ImGui::GetBackgroundDrawList();
+    if (st.pinned.valid) {
+        for (const auto& r : st.pinned.lightRects)
+            bg->AddRect(ImVec2(r[0], r[1]), ImVec2(r[2], r[3]), IM_COL32(255, 220, 0, 200), 0, 0, 1.5f);
+    }
+    if (st.hoverTiles && st.hovered.valid && !ImGui::GetIO().WantCaptureMouse) {
+        const TileInfo& t = st.hovered;
+        ImGui::BeginTooltip();
+        ImGui::Text("tile %d (%d, %d)", t.index, t.tx, t.ty);
+        ImGui::Text("lights %d / depth %d", t.count, t.depth);
+        if (t.dropped > 0) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "dropped %d", t.dropped);
+        std::string ids;
+        for (unsigned id : t.firstIds) ids += std::to_string(id) + " ";
+        if (!ids.empty()) ImGui::TextWrapped("first ids: %s%s", ids.c_str(), t.count > int(t.firstIds.size()) ? "..." : "");
+        ImGui::TextDisabled("click: pin and show its lights");
+        ImGui::EndTooltip();
+    }
+}
 
 bool drawSettingsFields(Settings& s, const char* group) {
     bool changed = false;
@@ -212,6 +260,33 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
         }
     }
     if (ImGui::CollapsingHeader("Graphs", ImGuiTreeNodeFlags_DefaultOpen)) drawGraph(recent, st);
+    if (ImGui::CollapsingHeader("Tiles")) {
+        ImGui::Checkbox("hover readout", &st.hoverTiles);
+        ImGui::SameLine();
+        ImGui::Checkbox("read back GPU lists (stalls)", &st.readBackGpuLists);
+        if (st.pinned.valid) {
+            ImGui::Text("pinned tile %d (%d, %d): %d lights, %d dropped", st.pinned.index, st.pinned.tx, st.pinned.ty,
+                        st.pinned.count, st.pinned.dropped);
+            ImGui::SameLine();
+            if (ImGui::SmallButton("unpin")) st.pinned.valid = false;
+        }
+        ImGui::TextUnformatted("lights per tile");
+        drawHistogram(st.summary);
+    }
+    if (ImGui::CollapsingHeader("Export")) {
+        ImGui::InputText("folder", st.outFolder, sizeof st.outFolder);
+        ImGui::SliderInt("frames", &st.recordFrames, 1, 10000, "%d", ImGuiSliderFlags_Logarithmic);
+        ImGui::SameLine();
+        if (st.recordingLeft > 0) ImGui::Text("recording... %d left", st.recordingLeft);
+        else if (ImGui::Button("Record CSV + JSON")) req.startRecording = true;
+        ImGui::InputText("preset", st.presetPath, sizeof st.presetPath);
+        if (ImGui::Button("Save preset")) req.savePreset = true;
+        ImGui::SameLine();
+        if (ImGui::Button("Load preset")) req.loadPreset = true;
+        ImGui::InputText("bookmark name", st.bookmarkName, sizeof st.bookmarkName);
+        ImGui::SameLine();
+        if (ImGui::Button("Save camera")) req.saveBookmark = true;
+    }
     ImGui::Separator();
     if (ImGui::Button("Screenshot (F12)")) req.screenshot = true;
     ImGui::SameLine();
