@@ -23,7 +23,7 @@ constexpr std::array<std::string_view, 2> VARIANT_NAMES = {"thesis", "fast"};
 // costs more than binning them.
 constexpr size_t PARALLEL_MIN_LIGHTS = 256;
 // Fast Drop on plain rects: tile rows per band (a band's hot list lines stay in L1/L2).
-constexpr uint32_t BAND_ROWS = 4;
+constexpr uint32_t BAND_SHIFT = 2, BAND_ROWS = 1u << BAND_SHIFT;
 constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
 
 inline void cpuRelax()
@@ -340,7 +340,8 @@ struct CpuBinner::Impl {
     void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
-    void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk);
+    void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk,
+                    uint32_t* bandCounts);
     void processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -545,7 +546,7 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 //      of the band that still have a non-full tile, in each only its non-full tiles (linear walk,
 //      union-find "next non-full" over full runs): saturated tiles and rows cost nothing.
 void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
-                                 int chunk)
+                                 int chunk, uint32_t* bandCounts)
 {
     const TileGrid& g = f.grid;
     TileRect* dst = rects.data();
@@ -598,6 +599,9 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     }
     chunkEnd[chunk] = uint32_t(slot);
     chunkVisible[chunk] = visible;
+    for (size_t e = i0; e < slot; ++e)  // rects of this chunk per band (still in L1/L2)
+        for (uint32_t b = uint32_t(dst[e].ty0) >> BAND_SHIFT, b1 = uint32_t(dst[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
+            ++bandCounts[b];
 }
 
 inline uint32_t findLive(uint32_t* next, uint32_t x)
@@ -653,7 +657,11 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
                         x = findLive(nx, x);
                         continue;
                     }
-                    idx[size_t(x) * depth + c] = l.id;
+                    uint32_t* slot = idx + size_t(x) * depth + c;
+                    *slot = l.id;
+                    // The tile's next cache line: fetched for writing before the store needs it,
+                    // so line misses do not stall the store buffer (the lists far exceed L2).
+                    if ((reinterpret_cast<uintptr_t>(slot) & 63) == 0) __builtin_prefetch(slot + 16, 1, 3);
                     cnt[x] = c + 1;
                     if (c + 1 == depth) {
                         nx[x] = x + 1;
@@ -684,7 +692,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     const uint32_t rows = f.grid.tilesY;
-    bandRows = std::min(rows, BAND_ROWS);
+    bandRows = BAND_ROWS;
     bandCount = (rows + bandRows - 1) / bandRows;
     growTo(rects, count);
     growTo(chunkEnd, threads);
@@ -694,16 +702,14 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(bandStart, bandCount + 1);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
-    const uint32_t bands = bandCount, bh = bandRows;
+    const uint32_t bands = bandCount;
     auto region = [&](int tid) {
         auto barrier = [&] { if (threads > 1) pool->barrier(); };
         const size_t i0 = count * size_t(tid) / size_t(threads), i1 = count * size_t(tid + 1) / size_t(threads);
-        rectsChunk(lights, i0, i1, f, tid);
         // Band lists (counting sort; chunk order + ascending slots = ascending light id).
         uint32_t* bc = rowCount.data() + size_t(tid) * bands;
         std::fill(bc, bc + bands, 0u);
-        for (size_t e = i0; e < chunkEnd[tid]; ++e)
-            for (uint32_t b = uint32_t(rects[e].ty0) / bh, b1 = uint32_t(rects[e].ty1) / bh; b <= b1; ++b) ++bc[b];
+        rectsChunk(lights, i0, i1, f, tid, bc);
         barrier();
         if (tid == 0) {
             uint32_t pos = 0;
@@ -720,7 +726,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         barrier();
         uint32_t* cur = rowCursor.data() + size_t(tid) * bands;
         for (size_t e = i0; e < chunkEnd[tid]; ++e)
-            for (uint32_t b = uint32_t(rects[e].ty0) / bh, b1 = uint32_t(rects[e].ty1) / bh; b <= b1; ++b)
+            for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
                 bandList[cur[b]++] = uint32_t(e);
         barrier();
         Scratch& sc = scratch[tid];

@@ -14,8 +14,19 @@
 //        --refineRows (sphere only)--> per tile row ty: x span of the sphere inside that row
 //        --> insert light id i into tiles (tx, ty) of each row, policy decides what is kept
 //
-//   Thesis  one thread, lights in order, for each light a loop over x then y of its tile rect.
-//   Fast    pool of `threads` (the caller is thread 0), one parallel region per frame:
+//   Thesis  one thread, lights in order, for each light a loop over x then y of its tile rect
+//           (Drop: counters in the thesis's [X][Y] order). The thesis had plain rects only;
+//           refineRows here is an extension, kept so both variants can be compared with it too.
+//   Sphere bounds (both variants, bit-identical): world-space cull, then for spheres fully
+//           beyond the near plane a closed form (one sqrt per axis, SphereSoa.h; the fast
+//           variant runs it 4 lights per SSE op), else the exact near-clipped projection.
+//   Fast, Drop, plain rects (refineRows off or a corner method): lights in chunks per thread
+//           (bounds, compacted tile rects, band lists of 4 tile rows), then bands handed out
+//           dynamically: per light O(1) on a 2D difference grid (exact dropped counts) plus
+//           only its rows / tiles that are not full yet (union-find skip) -- so a saturated
+//           scene costs O(lights + stored refs), not O(light-tile pairs).
+//   Fast, otherwise (refineRows, Importance, Unbounded):
+//           pool of `threads` (the caller is thread 0), one parallel region per frame:
 //             A  lights split in equal chunks: cull + bounds, records stored compacted,
 //                per-chunk count of lights per tile row            | barrier, prefix sums
 //             A2 each chunk writes its light slots into the row lists (rows x ascending ids)
@@ -58,7 +69,9 @@ struct BinningOptions {
     uint32_t tileDepth = 128;  // lights kept per tile (Drop/Importance), >= 1
     int threads = 0;           // Fast only; 0 = all cores
     // Sphere method: per tile row, narrow the x range to the sphere's real extent in that row,
-    // so round lights do not fill squares. Exact maths, stays conservative.
+    // so round lights do not fill squares. Exact maths, stays conservative. Not in the thesis
+    // (it binned plain rects): compare the variants with it off, as the goals do. With it on,
+    // Drop costs O(rows) per light (exact dropped counts need every row's span).
     bool refineRows = true;
 };
 

@@ -111,7 +111,7 @@ inline V4 vecSqrt(V4 v)
 // pixel rect (tiles[k] = tx0, ty0, tx1, ty1; tx0 > tx1 when empty). The conversion equals
 // tl_clipRectToViewport + tl_pixelRectToTiles exactly: on the clipped rect (x0 in [0, W),
 // x1 in (0, W]) floor is truncation and ceil(q) - 1 is trunc(q) - (trunc(q) == q).
-inline void sphereVec4(const SphereFrame& f, const glm::vec4* l, uint8_t status[4], float cOut[4][3],
+__attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, const glm::vec4* l, uint8_t status[4], float cOut[4][3],
                        int32_t tiles[4][4], float tileSize, int32_t tilesX, int32_t tilesY)
 {
     const V4 x = {l[0].x, l[1].x, l[2].x, l[3].x}, y = {l[0].y, l[1].y, l[2].y, l[3].y};

@@ -143,6 +143,8 @@ int main(int argc, char** argv)
             add({k, fast, sphere, true, OverflowPolicy::Importance, 16, lights, 0});
             add({k, fast, sphere, true, OverflowPolicy::Unbounded, 16, lights, 0});
             for (int threads : {1, 2}) add({k, fast, sphere, true, drop, 16, lights, threads});
+            // The goals' configuration (plain rects, as the thesis): thread scaling of the fast path.
+            for (int threads : {1, 2}) add({k, fast, sphere, false, drop, 16, lights, threads});
         }
         add({k, fast, sphere, true, drop, 16, 256, 1});  // pool dispatch cost: compare with T2
         add({k, fast, sphere, true, drop, 16, 256, 2});

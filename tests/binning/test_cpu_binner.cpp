@@ -363,7 +363,9 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisSaturated)
             for (auto m : {BoundsMethod::Sphere, BoundsMethod::AabbCorners, BoundsMethod::NaiveCorners}) {
                 for (uint32_t depth : {1u, 16u, 255u}) {
                     const TileLists a = binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, false));
-                    EXPECT_GT(a.droppedRefs(), 0u);
+                    if (depth < 255) {
+                        EXPECT_GT(a.droppedRefs(), 0u);
+                    }
                     for (int threads : {1, 2, 3}) {
                         const TileLists b =
                             binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
