@@ -22,6 +22,7 @@ endif()
 option(TILELAB_WINDOWED "Build the windowed app (GLFW + ImGui)" ON)
 option(TILELAB_TESTS "Build the tests" ON)
 option(TILELAB_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(TILELAB_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(TILELAB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 if(TILELAB_SANITIZE)
