@@ -33,6 +33,7 @@ struct Settings {
     int tileDepth = 128;
     std::string bounds = "sphere";
     std::string overflow = "drop";
+    std::string depthBounds = "off";         // off | minmax | bitmask (GPU tilers)
     std::string cpuTiler = "fast";
     std::string cpuLayout = "compact";
     int cpuThreads = 0;                      // 0 = all cores

@@ -1,19 +1,23 @@
 // RendererFactory: name -> renderer. The names here are the "renderer" choices of
 // Settings (app/Settings.cpp); tests check the two lists agree.
+#include "DeferredRenderer.h"
 #include "ForwardRenderer.h"
 #include "TiledCpuRenderer.h"
+#include "TiledDeferredRenderer.h"
 #include "TiledGpuRenderer.h"
 #include "Renderer.h"
 
 namespace tl {
 
-std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic"}; }
+std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "deferred", "tiled-deferred"}; }
 
 std::unique_ptr<Renderer> makeRenderer(const std::string& name, std::string& error) {
     if (name == "forward") return std::make_unique<ForwardRenderer>();
     if (name == "tiled-cpu") return std::make_unique<TiledCpuRenderer>();
     if (name == "tiled-gpu") return std::make_unique<TiledGpuRenderer>(TiledGpuRenderer::Mode::Ordered);
     if (name == "tiled-gpu-atomic") return std::make_unique<TiledGpuRenderer>(TiledGpuRenderer::Mode::Atomic);
+    if (name == "deferred") return std::make_unique<DeferredRenderer>();
+    if (name == "tiled-deferred") return std::make_unique<TiledDeferredRenderer>();
     std::string all;
     for (const std::string& n : rendererNames()) all += (all.empty() ? "" : ", ") + n;
     error = "unknown renderer '" + name + "' (available: " + all + ")";

@@ -1,0 +1,70 @@
+#include "TiledDeferredRenderer.h"
+
+#include <cstdio>
+
+#include "gpu_shared.h"
+#include "../shaders/deferred/deferred_shared.h"
+
+namespace tl {
+
+using namespace gpu;
+
+TiledDeferredRenderer::TiledDeferredRenderer()
+    : mCullShade("tiled-deferred: cull + shade", {{GL_COMPUTE_SHADER, "deferred/tiled_deferred.comp"}}, {{"TL_GBUFFER_MS", "0"}}),
+      mCullShadeMs("tiled-deferred: cull + shade (msaa)", {{GL_COMPUTE_SHADER, "deferred/tiled_deferred.comp"}},
+                   {{"TL_GBUFFER_MS", "1"}}) {
+    glGetIntegerv(GL_MAX_IMAGE_SAMPLES, &mMaxImageSamples);
+}
+
+bool TiledDeferredRenderer::reloadShaders(bool force) {
+    bool r = mGBuffer.reload(force);
+    r |= mCullShade.reload(force);
+    r |= mCullShadeMs.reload(force);
+    return r;
+}
+
+std::string TiledDeferredRenderer::shaderErrors() const {
+    std::string e = mNotice.empty() ? "" : mNotice + "\n";
+    return e + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error();
+}
+
+void TiledDeferredRenderer::render(FrameContext& ctx) {
+    gl::DebugGroup g("tiled-deferred");
+    int samples = ctx.targets.samples();
+    if (samples > 1 && samples > mMaxImageSamples) {
+        mNotice = "tiled-deferred: cannot render MSAA " + std::to_string(samples) +
+                  ": the driver stores to multisample images with at most " + std::to_string(mMaxImageSamples) +
+                  " samples (GL_MAX_IMAGE_SAMPLES); use msaa 1 or the deferred renderer";
+        if (!mNoticePrinted) std::fprintf(stderr, "%s\n", mNotice.c_str());
+        mNoticePrinted = true;
+        beginScenePasses(ctx);   // leaves the hdr colour cleared
+        return;
+    }
+    mNotice.clear();
+    mNoticePrinted = false;
+    mGBuffer.ensure(ctx.targets);
+    beginScenePasses(ctx);
+    mGBuffer.geometryPass(ctx);
+    ctx.timers.shading.begin(ctx.frameIndex);
+    {
+        gl::DebugGroup c("tiled cull + shade (compute)");
+        const gl::Program& p = samples > 1 ? mCullShadeMs.get() : mCullShade.get();
+        if (p.valid()) {
+            glm::mat4 inv = inverseViewProj(ctx);
+            p.use();
+            glProgramUniformMatrix4fv(p.id(), TL_LOC_INV_VIEW_PROJ, 1, GL_FALSE, &inv[0][0]);
+            mGBuffer.bindTextures();
+            glBindImageTexture(TL_IMG_HDR, mGBuffer.hdrColor(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+            GLuint gx = (GLuint(ctx.targets.width()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
+            GLuint gy = (GLuint(ctx.targets.height()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
+            glDispatchCompute(gx, gy, 1);
+            glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+            glBindImageTexture(TL_IMG_HDR, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+        }
+    }
+    mGBuffer.transparentPass(ctx);
+    restoreDefaultState();
+    ctx.timers.shading.end();
+}
+
+}  // namespace tl
