@@ -24,6 +24,15 @@ std::string loadSettingsFile(const std::string& path, Settings& s) {
     return "";
 }
 
+// Combinations of the sweep / autotune options that make no sense.
+static std::string checkRunOptions(const RunOptions& run) {
+    if (!run.sweep.empty() && run.autotune) return "--sweep and --autotune cannot be combined";
+    if (!run.sweep.empty() && run.out.empty()) return "--sweep needs --out FILE.csv";
+    if (!run.out.empty() && run.sweep.empty() && !run.autotune) return "--out needs --sweep or --autotune";
+    if (run.autotuneRenderers && !run.autotune) return "--autotune-renderers needs --autotune";
+    return "";
+}
+
 CliResult parseCommandLine(int argc, char** argv) {
     CliResult r;
     CLI::App app{"tilelab: a lab for tiled and clustered light culling (OpenGL 4.5)", "tilelab"};
@@ -37,6 +46,10 @@ CliResult parseCommandLine(int argc, char** argv) {
     app.add_option("--egl-platform", r.run.eglPlatform, "Headless: force EGL platform 'device' or 'surfaceless'")
         ->check(CLI::IsMember({"device", "surfaceless"}));
     app.add_flag("--debug-gl", r.run.debugGl, "Request a debug GL context");
+    app.add_option("--sweep", r.run.sweep, "Run the grid of a sweep file {base, axes, warmup_frames, frames, error} (headless)");
+    app.add_option("--out", r.run.out, "Sweep/autotune: results CSV, written row by row (+ .json next to it)");
+    app.add_flag("--autotune", r.run.autotune, "Search tile size x tile depth for the fastest configuration without dropped lights");
+    app.add_flag("--autotune-renderers", r.run.autotuneRenderers, "Autotune: also search over every tiled renderer");
 
     std::map<std::string, std::string> values;
     std::map<std::string, CLI::Option*> opts;
@@ -65,6 +78,12 @@ CliResult parseCommandLine(int argc, char** argv) {
         r.exitCode = 2;
         return r;
     }
+    if (std::string e = checkRunOptions(r.run); !e.empty()) {
+        std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+        r.exitCode = 2;
+        return r;
+    }
+    if (!r.run.sweep.empty() || r.run.autotune) r.run.headless = true;   // grids always run headless
     if (!r.run.settingsFile.empty()) {
         if (std::string e = loadSettingsFile(r.run.settingsFile, r.settings); !e.empty()) {
             std::fprintf(stderr, "tilelab: %s\n", e.c_str());

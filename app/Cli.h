@@ -16,6 +16,10 @@ struct RunOptions {
     std::string settingsFile;   // preset read before the flags
     std::string eglPlatform;    // "", "device", "surfaceless"
     bool debugGl = false;       // debug context
+    std::string sweep;          // sweep file (app/Sweep.h); implies headless
+    std::string out;            // sweep / autotune results CSV (+ .json next to it)
+    bool autotune = false;      // search tile size x depth for this scene (app/Autotune.h)
+    bool autotuneRenderers = false;  // autotune: also search over every tiled renderer
 };
 
 struct CliResult {

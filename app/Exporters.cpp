@@ -128,6 +128,12 @@ std::string writeTileDump(const std::string& path, const TileDumpInfo& info, con
         lists.push_back(std::vector<uint32_t>(L.indices.begin() + L.offset[t], L.indices.begin() + L.offset[t] + L.count[t]));
     j["tile_lists"] = std::move(lists);
     j["dropped"] = L.dropped;
+    if (!info.depthBounds.empty()) {
+        json db = json::array();
+        for (const glm::vec2& b : info.depthBounds)
+            db.push_back(b.x > b.y ? json(nullptr) : json({b.x, b.y}));
+        j["depth_bounds"] = std::move(db);
+    }
     errno = 0;
     std::ofstream out(path, std::ios::trunc);
     if (!out) return sysErr(path);

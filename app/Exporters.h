@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "FrameStats.h"
 #include "Settings.h"
 
@@ -30,6 +32,10 @@ struct TileDumpInfo {
     std::string renderer, bounds, overflow;
     float view[16], proj[16];
     std::vector<float> lights;   // x,y,z,r per light (world)
+    // Optional (--depth-bounds): per tile (zmin, zmax) view distance the lists were culled
+    // against; written as "depth_bounds": [[zmin, zmax], ...], null for a tile without
+    // geometry (zmin > zmax). Empty: the key is left out.
+    std::vector<glm::vec2> depthBounds;
 };
 std::string writeTileDump(const std::string& path, const TileDumpInfo& info, const binning::TileLists& lists);
 

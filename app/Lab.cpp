@@ -216,6 +216,7 @@ std::string Lab::writeTileDump(const std::string& path) const {
     std::memcpy(info.proj, &p[0][0], 64);
     info.lights.reserve(mLightsWorld.size() * 4);
     for (const glm::vec4& l : mLightsWorld) for (int k = 0; k < 4; ++k) info.lights.push_back(l[k]);
+    info.depthBounds = mRenderer->tileDepthBounds();
     return tl::writeTileDump(path, info, *lists);
 }
 

@@ -1,8 +1,10 @@
 #include <cstdio>
 
+#include "Autotune.h"
 #include "GlContext.h"
 #include "Lab.h"
 #include "Run.h"
+#include "Sweep.h"
 
 namespace tl {
 
@@ -20,6 +22,9 @@ std::string writeOutputs(Lab& lab, const RunOptions& run) {
 }
 
 int runHeadless(const CliResult& cli) {
+    // Grids validate their input before they create a context (bad input exits 2 first).
+    if (!cli.run.sweep.empty()) return runSweep(cli);
+    if (cli.run.autotune) return runAutotune(cli);
     auto ctx = gl::HeadlessContext::create(cli.run.debugGl, cli.run.eglPlatform);
     if (!ctx) {
         std::fprintf(stderr, "tilelab: %s\n", ctx.error().c_str());

@@ -46,7 +46,7 @@ void ScenePasses::depthPrepass(FrameContext& ctx) {
     ctx.timers.depth.end();
 }
 
-void ScenePasses::shade(FrameContext& ctx, const gl::Program& program) {
+void ScenePasses::shade(FrameContext& ctx, const gl::Program& program, const std::function<void()>& beforeTransparent) {
     ctx.timers.shading.begin(ctx.frameIndex);
     if (program.valid()) {
         program.use();
@@ -59,6 +59,7 @@ void ScenePasses::shade(FrameContext& ctx, const gl::Program& program) {
         }
         if (ctx.settings.transparency && ctx.scene.hasTransparent()) {
             gl::DebugGroup g("transparent shading");
+            if (beforeTransparent) beforeTransparent();
             glDepthFunc(GL_LESS);
             glEnable(GL_BLEND);
             glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);

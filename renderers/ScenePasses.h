@@ -5,6 +5,8 @@
 // A renderer supplies the shading program (its light-loop permutation) and binds its
 // tile structures before calling shade().
 #pragma once
+#include <functional>
+
 #include "Program.h"
 #include "Renderer.h"
 
@@ -14,7 +16,9 @@ class ScenePasses {
 public:
     ScenePasses();
     void depthPrepass(FrameContext& ctx);
-    void shade(FrameContext& ctx, const gl::Program& program);
+    // beforeTransparent (optional): called between the opaque and the transparent draws (a
+    // renderer binds the transparent pass's tile lists there).
+    void shade(FrameContext& ctx, const gl::Program& program, const std::function<void()>& beforeTransparent = {});
     bool reload(bool force);
     std::string errors() const { return mDepth.lastError(); }
 

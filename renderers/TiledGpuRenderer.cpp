@@ -1,11 +1,14 @@
 // TiledGpuRenderer: see the header for what the two modes demonstrate. Frame:
-//   collect finished stats readbacks -> tile culling (compute: clears, cull, scan/clamp)
-//   -> barrier -> depth pre-pass -> tiled shading (tiled_forward.frag, compact lists)
-//   -> copy headers into the readback ring + fence.
+//   collect finished stats readbacks -> depth pre-pass -> tile culling (compute: depth
+//   bounds, coarse lists, clears, cull, scan/clamp; per list set) -> barrier -> tiled
+//   shading (tiled_forward.frag, compact lists; transparent lists bound before the
+//   transparent draws) -> copy headers into the readback ring + fence.
 #include "TiledGpuRenderer.h"
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 
 #include "CpuBinner.h"
 #include "gpu_shared.h"
@@ -23,6 +26,17 @@ constexpr uint64_t INITIAL_CAPACITY_CAP = 4u << 20;   // 4 Mi entries = 16 MiB
 void setUint(GLuint program, const char* name, uint32_t v) {
     GLint loc = glGetUniformLocation(program, name);
     if (loc >= 0) glProgramUniform1ui(program, loc, v);
+}
+
+void setUvec2(GLuint program, const char* name, uint32_t x, uint32_t y) {
+    GLint loc = glGetUniformLocation(program, name);
+    if (loc >= 0) glProgramUniform2ui(program, loc, x, y);
+}
+
+uint32_t parseDepthMode(const std::string& s) {
+    if (s == "minmax") return TL_DEPTHB_MINMAX;
+    if (s == "bitmask") return TL_DEPTHB_BITMASK;
+    return TL_DEPTHB_OFF;
 }
 
 void clearBuffer(GLuint buffer, size_t bytes) {
@@ -52,12 +66,28 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
                                   : "tile cull (atomic, one thread per light)",
             {{GL_COMPUTE_SHADER, mode == Mode::Ordered ? "tiled/tile_cull.comp" : "tiled/tile_cull_atomic.comp"}}),
       mScan("tile list prefix sum (unbounded)", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
-      mClamp("tile counter clamp (atomic)", {{GL_COMPUTE_SHADER, "tiled/tile_clamp.comp"}}) {
+      mClamp("tile counter clamp (atomic)", {{GL_COMPUTE_SHADER, "tiled/tile_clamp.comp"}}),
+      mDepthSS("tile depth bounds", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
+      mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}) {
     mShade.build();
     mCull.build();
     mScan.build();
     if (mMode == Mode::Atomic) mClamp.build();
-    mStats = gl::makeBuffer(std::string(name()) + ": cull stats (visible, total refs)", 16, nullptr, 0);
+    mDepthSS.build();
+    mDepthMS.build();
+    const std::string n = name();
+    mOpaque.stats = gl::makeBuffer(n + ": cull stats (visible, total refs)", 16, nullptr, 0);
+    mTransparent.stats = gl::makeBuffer(n + ": transparent cull stats", 16, nullptr, 0);
+    mCoarse.stats = gl::makeBuffer(n + ": coarse cull stats", 16, nullptr, 0);
+    // Always bound (slots 3, 7, 8 are declared by the cull shaders), so never left empty.
+    mTileDepth = gl::makeBuffer(n + ": tile depth bounds", 16, nullptr, 0);
+    mTileDepthBytes = 16;
+    mCoarse.headers = gl::makeBuffer(n + ": coarse tile headers", 16, nullptr, 0);
+    mCoarse.headerBytes = 16;
+    mCoarse.indices = gl::makeBuffer(n + ": coarse tile light indices", 16, nullptr, 0);
+    mCoarse.indexBytes = 16;
+    // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
+    if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
 }
 
 TiledGpuRenderer::~TiledGpuRenderer() {
@@ -67,24 +97,37 @@ TiledGpuRenderer::~TiledGpuRenderer() {
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    if (force) {
-        mShade.build();
-        mCull.build();
-        mScan.build();
-        if (mMode == Mode::Atomic) mClamp.build();
-        return true;
+    gl::Program* programs[] = {&mShade, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS};
+    for (gl::Program* p : programs) {
+        if (p == &mClamp && mMode != Mode::Atomic) continue;
+        if (force) p->build();
+        else r |= p->reloadIfChanged();
     }
-    r |= mShade.reloadIfChanged();
-    r |= mCull.reloadIfChanged();
-    r |= mScan.reloadIfChanged();
-    if (mMode == Mode::Atomic) r |= mClamp.reloadIfChanged();
-    return r;
+    return force || r;
 }
 
 std::string TiledGpuRenderer::shaderErrors() const {
-    std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError();
+    std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError() +
+                    mDepthSS.lastError() + mDepthMS.lastError();
     if (mMode == Mode::Atomic) e += mClamp.lastError();
     return e;
+}
+
+void TiledGpuRenderer::configureSet(ListSet& set, uint32_t tiles, uint64_t guess, bool unbounded, bool cursors,
+                                    const std::string& what) {
+    ensureBuffer(set.headers, set.headerBytes, size_t(tiles) * sizeof(GpuTileHeader), (what + " headers").c_str());
+    ensureBuffer(set.counts, set.countBytes, size_t(tiles) * 4, (what + " counters").c_str());
+    if (cursors) ensureBuffer(set.cursors, set.cursorBytes, size_t(tiles) * 4, (what + " fill cursors").c_str());
+    uint64_t entries;
+    if (unbounded) {
+        // No readback inside the frame: start from a guess, grow from the delayed total.
+        entries = std::max<uint64_t>({guess, set.indexBytes / 4, uint64_t(set.wantCapacity) + set.wantCapacity / 4});
+        entries = std::min<uint64_t>(entries, 0xffffffffu / 4);
+    } else {
+        entries = uint64_t(tiles) * mDepth;
+    }
+    ensureBuffer(set.indices, set.indexBytes, size_t(entries) * 4, (what + " light indices").c_str());
+    set.capacity = uint32_t(std::min<uint64_t>(set.indexBytes / 4, 0xffffffffu));
 }
 
 void TiledGpuRenderer::configure(FrameContext& ctx) {
@@ -102,96 +145,159 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mUnbounded = policy == binning::OverflowPolicy::Unbounded;
     mImportance = policy == binning::OverflowPolicy::Importance;
     mDepth = uint32_t(std::max(1, s.tileDepth));
+    mDepthMode = parseDepthMode(s.depthBounds);
+    mTransparentLists = mDepthMode != TL_DEPTHB_OFF && s.transparency && ctx.scene.hasTransparent();
+    mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
     const uint32_t tiles = mGrid.tileCount();
     const std::string n = name();
-    ensureBuffer(mHeaders, mHeaderBytes, size_t(tiles) * sizeof(GpuTileHeader), (n + ": tile headers").c_str());
-    ensureBuffer(mCounts, mCountBytes, size_t(tiles) * 4, (n + ": tile counters").c_str());
-    if (mUnbounded && mMode == Mode::Atomic) ensureBuffer(mCursors, mCursorBytes, size_t(tiles) * 4, (n + ": tile fill cursors").c_str());
-    uint64_t entries;
-    if (mUnbounded) {
-        // No readback inside the frame: start from a guess, grow from the delayed total.
-        uint64_t guess = std::min<uint64_t>(uint64_t(tiles) * std::max<uint32_t>(ctx.lightCount, 1), INITIAL_CAPACITY_CAP);
-        entries = std::max<uint64_t>({guess, mIndexBytes / 4, uint64_t(mWantCapacity) + mWantCapacity / 4});
-        entries = std::min<uint64_t>(entries, 0xffffffffu / 4);
-    } else {
-        entries = uint64_t(tiles) * mDepth;
+    const bool cursors = mUnbounded && mMode == Mode::Atomic;
+    const uint64_t guess = std::min<uint64_t>(uint64_t(tiles) * std::max<uint32_t>(ctx.lightCount, 1), INITIAL_CAPACITY_CAP);
+    configureSet(mOpaque, tiles, guess, mUnbounded, cursors, n + ": tile");
+    if (mTransparentLists) configureSet(mTransparent, tiles, guess, mUnbounded, cursors, n + ": transparent tile");
+    if (mDepthMode != TL_DEPTHB_OFF) ensureBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
+    if (mTwoLevel) {
+        mCoarseX = divUp(mGrid.tilesX, TL_COARSE_FACTOR);
+        mCoarseY = divUp(mGrid.tilesY, TL_COARSE_FACTOR);
+        const uint32_t coarse = mCoarseX * mCoarseY;
+        // Most lights touch one or a few coarse tiles.
+        const uint64_t cguess = std::min<uint64_t>(uint64_t(coarse) * ctx.lightCount,
+                                                   std::max<uint64_t>(uint64_t(ctx.lightCount) * 4, 1u << 16));
+        configureSet(mCoarse, coarse, cguess, true, false, n + ": coarse tile");
     }
-    ensureBuffer(mIndices, mIndexBytes, size_t(entries) * 4, (n + ": tile light indices").c_str());
-    mCapacity = uint32_t(std::min<uint64_t>(mIndexBytes / 4, 0xffffffffu));
 }
 
-void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass) const {
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, mStats.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, mCounts.id());
-    if (mCursors) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_CURSORS, mCursors.id());
+void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const ListSet& set, uint32_t depthMode,
+                                       uint32_t level) const {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, set.headers.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, set.indices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, set.stats.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, set.counts.id());
+    if (set.cursors) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_CURSORS, set.cursors.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarse.headers.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarse.indices.id());
     setUint(program, "uBounds", mBounds);
     setUint(program, "uDepth", mDepth);
     setUint(program, "uPass", pass);
-    setUint(program, "uCapacity", mCapacity);
+    setUint(program, "uCapacity", set.capacity);
+    setUint(program, "uDepthMode", depthMode);
+    setUint(program, "uLevel", level);
+    setUint(program, "uScanTiles", level == TL_LEVEL_COARSE ? mCoarseX * mCoarseY : 0u);
+    setUvec2(program, "uCoarseGrid", mCoarseX, mCoarseY);
     glUseProgram(program);
 }
 
-void TiledGpuRenderer::scanTiles() {
+void TiledGpuRenderer::scanTiles(const ListSet& set, uint32_t level) {
     gl::DebugGroup g("prefix sum over tiles");
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    bindCullBuffers(mScan.id(), TL_PASS_COUNT);
+    bindCullBuffers(mScan.id(), TL_PASS_COUNT, set, TL_DEPTHB_OFF, level);
     glDispatchCompute(1, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 }
 
-void TiledGpuRenderer::cullOrdered(FrameContext&) {
+void TiledGpuRenderer::depthBounds(FrameContext& ctx) {
+    gl::DebugGroup g(mDepthMode == TL_DEPTHB_BITMASK ? "tile depth bounds (min/max + 32-cell mask)" : "tile depth bounds (min/max)");
+    const gl::Program& p = ctx.targets.samples() > 1 ? mDepthMS : mDepthSS;
+    if (!p.valid()) {
+        // No program: an empty range everywhere would drop every light; use the full range.
+        const uint32_t full[4] = {0u, 0x7f7fffffu, 0xffffffffu, 0u};
+        glClearNamedBufferSubData(mTileDepth.id(), GL_RGBA32UI, 0, GLsizeiptr(mGrid.tileCount()) * 16, GL_RGBA_INTEGER,
+                                  GL_UNSIGNED_INT, full);
+        return;
+    }
+    glBindTextureUnit(TL_TEX_DEPTH, ctx.targets.hdrDepth());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
+    setUint(p.id(), "uDepthMode", mDepthMode);
+    p.use();
+    glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
+    glBindTextureUnit(TL_TEX_DEPTH, 0);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+}
+
+void TiledGpuRenderer::buildCoarse() {
+    gl::DebugGroup g("coarse lists (two levels: count, scan, fill)");
+    const GLuint p = mCull.id();
+    {
+        gl::DebugGroup c("cull: coarse count");
+        bindCullBuffers(p, TL_PASS_COUNT, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
+        glDispatchCompute(mCoarseX, mCoarseY, 1);
+    }
+    scanTiles(mCoarse, TL_LEVEL_COARSE);
+    {
+        gl::DebugGroup c("cull: coarse fill");
+        bindCullBuffers(p, TL_PASS_FILL, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
+        glDispatchCompute(mCoarseX, mCoarseY, 1);
+    }
+    // The coarse count pass counted the visible lights (coarse tile 0 sees all of them).
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glCopyNamedBufferSubData(mCoarse.stats.id(), mOpaque.stats.id(), 0, 0, 4);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+}
+
+void TiledGpuRenderer::cullOrderedSet(const ListSet& set, uint32_t depthMode, uint32_t level) {
     const GLuint p = mCull.id();
     if (!mUnbounded) {
         gl::DebugGroup g(mImportance ? "cull: ordered lists, importance" : "cull: ordered lists, drop");
-        bindCullBuffers(p, mImportance ? TL_PASS_IMPORTANCE : TL_PASS_DROP);
+        bindCullBuffers(p, mImportance ? TL_PASS_IMPORTANCE : TL_PASS_DROP, set, depthMode, level);
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
         return;
     }
     {
         gl::DebugGroup g("cull: ordered count");
-        bindCullBuffers(p, TL_PASS_COUNT);
+        bindCullBuffers(p, TL_PASS_COUNT, set, depthMode, level);
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
     }
-    scanTiles();
+    scanTiles(set, level);
     {
         gl::DebugGroup g("cull: ordered fill");
-        bindCullBuffers(p, TL_PASS_FILL);
+        bindCullBuffers(p, TL_PASS_FILL, set, depthMode, level);
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
     }
 }
 
-void TiledGpuRenderer::cullAtomic(FrameContext& ctx) {
+void TiledGpuRenderer::cullOrdered(FrameContext&) {
+    const uint32_t level = mTwoLevel ? TL_LEVEL_FINE : TL_LEVEL_ONE;
+    if (mTwoLevel) buildCoarse();
+    {
+        gl::DebugGroup g("opaque lists");
+        cullOrderedSet(mOpaque, mDepthMode, level);
+    }
+    if (mTransparentLists) {
+        gl::DebugGroup g("transparent lists (max depth bound only)");
+        cullOrderedSet(mTransparent, TL_DEPTHB_MAX_ONLY, level);
+    }
+}
+
+void TiledGpuRenderer::cullAtomic(FrameContext& ctx, const ListSet& set, uint32_t depthMode) {
     const GLuint p = mCull.id();
     const uint32_t tiles = mGrid.tileCount();
     const uint32_t groups = divUp(ctx.lightCount, TL_ATOMIC_GROUP_SIZE);
     {
         gl::DebugGroup g("clear tile counters");
-        clearBuffer(mCounts.id(), size_t(tiles) * 4);
-        if (mUnbounded) clearBuffer(mCursors.id(), size_t(tiles) * 4);
+        clearBuffer(set.counts.id(), size_t(tiles) * 4);
+        if (mUnbounded) clearBuffer(set.cursors.id(), size_t(tiles) * 4);
     }
     if (!mUnbounded) {
         {
             gl::DebugGroup g("cull: atomic append, drop");
-            bindCullBuffers(p, TL_PASS_DROP);
+            bindCullBuffers(p, TL_PASS_DROP, set, depthMode, TL_LEVEL_ONE);
             glDispatchCompute(groups, 1, 1);
         }
         gl::DebugGroup g("clamp counters into headers");
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        bindCullBuffers(mClamp.id(), TL_PASS_DROP);
+        bindCullBuffers(mClamp.id(), TL_PASS_DROP, set, depthMode, TL_LEVEL_ONE);
         glDispatchCompute(divUp(tiles, TL_CLAMP_GROUP_SIZE), 1, 1);
         return;
     }
     {
         gl::DebugGroup g("cull: atomic count");
-        bindCullBuffers(p, TL_PASS_COUNT);
+        bindCullBuffers(p, TL_PASS_COUNT, set, depthMode, TL_LEVEL_ONE);
         glDispatchCompute(groups, 1, 1);
     }
-    scanTiles();
+    scanTiles(set, TL_LEVEL_ONE);
     {
         gl::DebugGroup g("cull: atomic fill");
-        bindCullBuffers(p, TL_PASS_FILL);
+        bindCullBuffers(p, TL_PASS_FILL, set, depthMode, TL_LEVEL_ONE);
         glDispatchCompute(groups, 1, 1);
     }
 }
@@ -201,13 +307,27 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
     ctx.timers.tiling.begin(ctx.frameIndex);
-    clearBuffer(mStats.id(), 16);
+    for (ListSet* s : {&mOpaque, &mTransparent, &mCoarse}) clearBuffer(s->stats.id(), 16);
     bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered || mClamp.valid());
     if (ok) {
-        if (mMode == Mode::Ordered) cullOrdered(ctx); else cullAtomic(ctx);
+        // The depth pre-pass has run: reduce its depth buffer per tile.
+        if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx);
+        if (mMode == Mode::Ordered) {
+            cullOrdered(ctx);
+        } else {
+            {
+                gl::DebugGroup o("opaque lists");
+                cullAtomic(ctx, mOpaque, mDepthMode);
+            }
+            if (mTransparentLists) {
+                gl::DebugGroup t("transparent lists (max depth bound only)");
+                cullAtomic(ctx, mTransparent, TL_DEPTHB_MAX_ONLY);
+            }
+        }
     } else {
         // No good program yet: empty lists rather than stale or undefined ones.
-        clearBuffer(mHeaders.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
+        clearBuffer(mOpaque.headers.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
+        if (mTransparentLists) clearBuffer(mTransparent.headers.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
     }
     ctx.timers.tiling.end();
     // The fragment pass reads the lists; the readback copy and tileLists() read the buffers.
@@ -221,13 +341,15 @@ void TiledGpuRenderer::queueReadback() {
     mRingNext = (mRingNext + 1) % READBACK_RING;
     if (r.fence) { glDeleteSync(r.fence); r.fence = nullptr; }   // never collected: too slow, skip it
     const uint32_t tiles = mGrid.tileCount();
-    const size_t bytes = 16 + size_t(tiles) * sizeof(GpuTileHeader);
+    const size_t bytes = READBACK_STATS + size_t(tiles) * sizeof(GpuTileHeader);
     if (!r.buffer || r.bytes < bytes) {
         r.buffer = gl::makeBuffer(std::string(name()) + ": stats readback slot", bytes, nullptr, GL_CLIENT_STORAGE_BIT);
         r.bytes = bytes;
     }
-    glCopyNamedBufferSubData(mStats.id(), r.buffer.id(), 0, 0, 16);
-    glCopyNamedBufferSubData(mHeaders.id(), r.buffer.id(), 0, 16, GLsizeiptr(tiles * sizeof(GpuTileHeader)));
+    glCopyNamedBufferSubData(mOpaque.stats.id(), r.buffer.id(), 0, 0, 16);
+    glCopyNamedBufferSubData(mCoarse.stats.id(), r.buffer.id(), 0, 16, 16);
+    glCopyNamedBufferSubData(mTransparent.stats.id(), r.buffer.id(), 0, 32, 16);
+    glCopyNamedBufferSubData(mOpaque.headers.id(), r.buffer.id(), 0, READBACK_STATS, GLsizeiptr(tiles * sizeof(GpuTileHeader)));
     r.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
     const std::string fenceName = std::string(name()) + ": stats readback fence";
     glObjectPtrLabel(r.fence, GLsizei(fenceName.size()), fenceName.c_str());
@@ -245,12 +367,13 @@ void TiledGpuRenderer::collectReadback(FrameContext& ctx) {
         if (st != GL_ALREADY_SIGNALED && st != GL_CONDITION_SATISFIED) break;
         glDeleteSync(r.fence);
         r.fence = nullptr;
-        std::vector<glm::uvec4> data(1 + r.tiles);
+        constexpr size_t S = READBACK_STATS / 16;
+        std::vector<glm::uvec4> data(S + r.tiles);
         glGetNamedBufferSubData(r.buffer.id(), 0, GLsizeiptr(data.size() * 16), data.data());
         uint64_t sum = 0, dropped = 0;
         uint32_t maxCount = 0, saturated = 0;
         for (uint32_t t = 0; t < r.tiles; ++t) {
-            const glm::uvec4 h = data[1 + t];
+            const glm::uvec4 h = data[S + t];
             sum += h.y;
             dropped += h.z;
             maxCount = std::max(maxCount, h.y);
@@ -261,7 +384,12 @@ void TiledGpuRenderer::collectReadback(FrameContext& ctx) {
         ctx.stats.meanTileLights = r.tiles ? double(sum) / r.tiles : 0.0;
         ctx.stats.saturatedTiles = double(saturated);
         ctx.stats.droppedRefs = double(dropped);
-        if (r.unbounded) mWantCapacity = std::max(mWantCapacity, data[0].y);
+        // Totals (unclamped) written by the scans: capacity growth of each unbounded set.
+        mCoarse.wantCapacity = std::max(mCoarse.wantCapacity, data[1].y);
+        if (r.unbounded) {
+            mOpaque.wantCapacity = std::max(mOpaque.wantCapacity, data[0].y);
+            mTransparent.wantCapacity = std::max(mTransparent.wantCapacity, data[2].y);
+        }
     }
 }
 
@@ -270,15 +398,45 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     mListsValid = false;
     configure(ctx);
     collectReadback(ctx);
-    cull(ctx);
-    ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes);
     beginScenePasses(ctx);
-    mPasses.depthPrepass(ctx);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
-    mPasses.shade(ctx, mShade);
+    mPasses.depthPrepass(ctx);   // depth only: the depth bounds read it
+    cull(ctx);
+    size_t bytes = mOpaque.headerBytes + mOpaque.indexBytes;
+    if (mTransparentLists) bytes += mTransparent.headerBytes + mTransparent.indexBytes;
+    if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes;
+    if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepthBytes;
+    ctx.stats.tileMemoryBytes = double(bytes);
+    // The culling passes rebound the frame block and lights; shading needs them and the lists.
+    glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mOpaque.headers.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mOpaque.indices.id());
+    std::function<void()> transparent;
+    if (mTransparentLists) {
+        transparent = [this] {
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mTransparent.headers.id());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mTransparent.indices.id());
+        };
+    }
+    mPasses.shade(ctx, mShade, transparent);
     queueReadback();
     mRendered = true;
+}
+
+uint32_t TiledGpuRenderer::coarseOverflowTiles() const {
+    if (!mRendered || !mTwoLevel) return 0;
+    std::vector<glm::uvec4> h(size_t(mCoarseX) * mCoarseY);
+    glGetNamedBufferSubData(mCoarse.headers.id(), 0, GLsizeiptr(h.size() * 16), h.data());
+    return uint32_t(std::count_if(h.begin(), h.end(), [](const glm::uvec4& x) { return x.z != 0; }));
+}
+
+std::vector<glm::vec2> TiledGpuRenderer::tileDepthBounds() const {
+    if (!mRendered || mDepthMode == TL_DEPTHB_OFF) return {};
+    std::vector<glm::vec4> d(mGrid.tileCount());
+    glGetNamedBufferSubData(mTileDepth.id(), 0, GLsizeiptr(d.size() * 16), d.data());
+    std::vector<glm::vec2> out(d.size());
+    for (size_t t = 0; t < d.size(); ++t) out[t] = glm::vec2(d[t].x, d[t].y);
+    return out;
 }
 
 const binning::TileLists* TiledGpuRenderer::tileLists() const {
@@ -288,8 +446,8 @@ const binning::TileLists* TiledGpuRenderer::tileLists() const {
     const uint32_t tiles = mGrid.tileCount();
     std::vector<glm::uvec4> headers(tiles);
     glm::uvec4 stats(0);
-    glGetNamedBufferSubData(mHeaders.id(), 0, GLsizeiptr(tiles * sizeof(GpuTileHeader)), headers.data());
-    glGetNamedBufferSubData(mStats.id(), 0, 16, &stats);
+    glGetNamedBufferSubData(mOpaque.headers.id(), 0, GLsizeiptr(tiles * sizeof(GpuTileHeader)), headers.data());
+    glGetNamedBufferSubData(mOpaque.stats.id(), 0, 16, &stats);
     binning::TileLists& l = mLists;
     l.grid = mGrid;
     l.depth = mDepth;
@@ -305,9 +463,9 @@ const binning::TileLists* TiledGpuRenderer::tileLists() const {
         l.dropped[t] = headers[t].z;
         used = std::max<size_t>(used, size_t(headers[t].x) + headers[t].y);
     }
-    used = std::min<size_t>(used, mIndexBytes / 4);
+    used = std::min<size_t>(used, mOpaque.indexBytes / 4);
     l.indices.assign(used, 0u);
-    if (used) glGetNamedBufferSubData(mIndices.id(), 0, GLsizeiptr(used * 4), l.indices.data());
+    if (used) glGetNamedBufferSubData(mOpaque.indices.id(), 0, GLsizeiptr(used * 4), l.indices.data());
     l.visibleLights = stats.x;
     mListsValid = true;
     return &mLists;

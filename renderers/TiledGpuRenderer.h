@@ -22,6 +22,27 @@
 //     select in shared memory; tiled-gpu-atomic does not implement it: it falls back to
 //     drop and says so once on stderr (its TileLists::policy then reads Drop).
 //
+// Depth bounds (--depth-bounds minmax|bitmask, both modes): the culling runs after the depth
+// pre-pass. tile_depth.comp reduces each tile's opaque depth samples (every sample with MSAA)
+// to a view-distance range [zmin, zmax] (tiles without geometry: empty) and, for bitmask, a
+// 32-cell geometry mask over it (Harada's 2.5D culling); the cull then keeps a light only if
+// its view-depth interval [z-r, z+r] (slightly padded: conservative) overlaps the range /
+// its cell mask meets the tile's. Transparent surfaces lie in front of the opaque depth, so
+// when the scene draws some, a second list set is built for the transparent pass with only
+// the max bound ([near, zmax]; a tile without opaque geometry: no bound) and bound between
+// the opaque and the transparent draws. tileLists() returns the opaque set.
+//
+// Two levels (tiled-gpu only), used automatically when the frame has more than
+// twoLevelThreshold() lights (default TWO_LEVEL_THRESHOLD = 4096): lights are first culled
+// into unbounded lists of coarse tiles (TL_COARSE_FACTOR x TL_COARSE_FACTOR = 8 x 8 fine
+// tiles; count, scan, fill; no depth bounds), then each fine tile tests only its coarse
+// tile's list. The coarse lists are in ascending id and hold every light whose fine tile
+// rect meets the coarse tile (the same rect maths), so the fine lists are identical to the
+// one-level ones (sets, order, dropped counts); a coarse tile whose list overflowed the
+// coarse capacity (grown from the delayed readback) tests all lights for that frame. The
+// cost goes from tiles x lights to coarseTiles x lights + tiles x (lights per coarse tile).
+// The environment variable TILELAB_TWO_LEVEL_THRESHOLD overrides the threshold (benchmarks).
+//
 // Unbounded lists have a GPU-side capacity (no CPU readback in the frame): a tile that
 // would run past it keeps what fits and counts the rest as dropped; the capacity grows
 // from the delayed readback of the frame's total.
@@ -53,9 +74,31 @@ public:
     // Synchronous readback of the last frame's lists (waits for the GPU); nullptr before
     // the first frame.
     const binning::TileLists* tileLists() const override;
+    // Synchronous readback of the last frame's per-tile (zmin, zmax) view distances; empty
+    // when depth bounds are off. A tile without geometry has zmin > zmax.
+    std::vector<glm::vec2> tileDepthBounds() const override;
+
+    // Two-level culling above this many lights (ordered mode). Test hook: set it low to
+    // compare both schemes on small inputs.
+    static constexpr uint32_t TWO_LEVEL_THRESHOLD = 4096;
+    void setTwoLevelThreshold(uint32_t lights) { mTwoLevelThreshold = lights; }
+    uint32_t twoLevelThreshold() const { return mTwoLevelThreshold; }
+    bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
+    // Test hook (synchronous readback): coarse tiles of the last frame whose list overflowed
+    // the coarse capacity (their fine tiles then tested all lights).
+    uint32_t coarseOverflowTiles() const;
 
 private:
-    struct Readback {              // one ring slot: [stats uvec4][headers of `tiles` tiles]
+    // One set of tile lists and its scratch: the opaque lists, the transparent pass's lists
+    // (depth bounds with transparency), or the coarse lists (two levels).
+    struct ListSet {
+        gl::Buffer headers, indices, counts, cursors, stats;
+        size_t headerBytes = 0, indexBytes = 0, countBytes = 0, cursorBytes = 0;
+        uint32_t capacity = 0;       // index list capacity in entries (unbounded)
+        uint32_t wantCapacity = 0;   // from the readback: the largest total seen
+    };
+    // One ring slot: [stats uvec4 of opaque, coarse, transparent][headers of `tiles` tiles].
+    struct Readback {
         gl::Buffer buffer;
         size_t bytes = 0;
         GLsync fence = nullptr;
@@ -63,31 +106,40 @@ private:
         bool unbounded = false;
     };
     static constexpr int READBACK_RING = 4;
+    static constexpr size_t READBACK_STATS = 3 * 16;
 
     void configure(FrameContext& ctx);
+    void configureSet(ListSet& set, uint32_t tiles, uint64_t entryGuess, bool unbounded, bool cursors, const std::string& what);
+    void depthBounds(FrameContext& ctx);
     void cull(FrameContext& ctx);
     void cullOrdered(FrameContext& ctx);
-    void cullAtomic(FrameContext& ctx);
-    void scanTiles();
+    void cullOrderedSet(const ListSet& set, uint32_t depthMode, uint32_t level);
+    void buildCoarse();
+    void cullAtomic(FrameContext& ctx, const ListSet& set, uint32_t depthMode);
+    void scanTiles(const ListSet& set, uint32_t level);
     void queueReadback();
     void collectReadback(FrameContext& ctx);
-    void bindCullBuffers(GLuint program, uint32_t pass) const;
+    void bindCullBuffers(GLuint program, uint32_t pass, const ListSet& set, uint32_t depthMode, uint32_t level) const;
 
     Mode mMode;
     ScenePasses mPasses;
-    gl::Program mShade, mCull, mScan, mClamp;
+    gl::Program mShade, mCull, mScan, mClamp, mDepthSS, mDepthMS;
     // Per-frame configuration (from Settings and the viewport).
     binning::TileGrid mGrid;
     uint32_t mBounds = 0;          // TL_BOUNDS_*
     uint32_t mDepth = 1;
+    uint32_t mDepthMode = 0;       // TL_DEPTHB_OFF / _MINMAX / _BITMASK
+    bool mTransparentLists = false;   // a second list set for the transparent pass this frame
+    bool mTwoLevel = false;        // two-level culling this frame
+    uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
+    uint32_t mCoarseX = 1, mCoarseY = 1;
     bool mUnbounded = false;
     bool mImportance = false;      // ordered mode only
     bool mWarnedImportance = false;
     // GPU lists and scratch.
-    gl::Buffer mHeaders, mIndices, mCounts, mCursors, mStats;
-    size_t mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mCursorBytes = 0;
-    uint32_t mCapacity = 0;        // index list capacity in entries (unbounded)
-    uint32_t mWantCapacity = 0;    // from the readback: the largest total seen
+    ListSet mOpaque, mTransparent, mCoarse;
+    gl::Buffer mTileDepth;         // per tile uvec4(zmin bits, zmax bits, mask, 0)
+    size_t mTileDepthBytes = 0;
     std::array<Readback, READBACK_RING> mRing;
     int mRingNext = 0;
     bool mRendered = false;

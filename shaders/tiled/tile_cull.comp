@@ -11,6 +11,16 @@
 //                       (CpuBinner's rule), still written in ascending id
 //   TL_PASS_COUNT       unbounded pass 1: only the per-tile count (then tile_scan.comp)
 //   TL_PASS_FILL        unbounded pass 3: write at the scanned header offset, up to its count
+// Depth bounds (uDepthMode, tile_cull_common.glsl): a light that hits the tile's rect must
+// also pass depthBoundsPass() against tile_depth.comp's range / mask.
+// Two levels (uLevel, for many lights; see TiledGpuRenderer.h):
+//   TL_LEVEL_ONE     the workgroup's tile tests all lights
+//   TL_LEVEL_COARSE  the workgroup is a coarse tile (TL_COARSE_FACTOR^2 fine tiles), the
+//                    buffers bound are the coarse ones: count / fill (unbounded) of every light
+//                    whose fine tile rect meets the coarse tile's fine tiles; no depth bounds
+//   TL_LEVEL_FINE    the fine tile tests only its coarse tile's list (ascending ids, a superset
+//                    of its hits by construction), so its list is the one-level list exactly;
+//                    a coarse tile whose list overflowed its capacity falls back to all lights
 #include "tile_cull_common.glsl"
 
 layout(local_size_x = TL_CULL_GROUP_SIZE) in;
@@ -18,9 +28,12 @@ layout(local_size_x = TL_CULL_GROUP_SIZE) in;
 layout(std430, binding = 1) buffer TileHeaderBlock { GpuTileHeader tileHeaders[]; };
 layout(std430, binding = 2) writeonly buffer TileIndexBlock { uint tileIndices[]; };
 layout(std430, binding = 5) writeonly buffer TileCountBlock { uint tileCounts[]; };
+layout(std430, binding = 7) readonly buffer CoarseHeaderBlock { GpuTileHeader coarseHeaders[]; };
+layout(std430, binding = 8) readonly buffer CoarseIndexBlock { uint coarseIndices[]; };
 
 const uint N = TL_CULL_GROUP_SIZE;
 shared vec4 sLights[N];
+shared uint sIds[N];
 shared uint sScan[N];
 shared uint sHist[256];
 shared uint sSel[2];
@@ -44,31 +57,61 @@ uint scanInclusive(uint v, out uint total) {
     return r;
 }
 
-// Stages light b + lid (when it exists); uniform control flow only.
-void stage(uint id, uint lightCount) {
-    if (id < lightCount) sLights[gl_LocalInvocationID.x] = lights[id].posRadius;
+// The lights this workgroup tests: all of them, or (TL_LEVEL_FINE) its coarse tile's list.
+uint gSrcOffset = 0u;
+bool gFromList = false;
+uint sourceId(uint k) { return gFromList ? coarseIndices[gSrcOffset + k] : k; }
+
+// Stages source entry k = b + lid (when it exists); uniform control flow only. Returns its id.
+uint stage(uint k, uint srcCount) {
+    if (k < srcCount) {
+        uint id = sourceId(k);
+        sIds[gl_LocalInvocationID.x] = id;
+        sLights[gl_LocalInvocationID.x] = lights[id].posRadius;
+    }
     barrier();
+    return k < srcCount ? sIds[gl_LocalInvocationID.x] : 0u;
 }
 
-// Does the staged light touch `tile`? impBits: its importance for the tile (float bits,
+// Does the staged light touch the fine tiles range.xy..range.zw (one tile, or a coarse tile's)
+// and pass tile t's depth bounds? impBits: its importance for the tile (float bits,
 // order-preserving as it is >= 0).
-bool testStaged(uvec2 tile, out bool visible, out uint impBits) {
+bool testStaged(uvec4 range, uint t, out bool visible, out uint impBits) {
     vec4 L = sLights[gl_LocalInvocationID.x];
     vec4 rect;
     vec3 c;
     ivec4 r = lightTileRect(L, visible, rect, c);
-    bool hit = int(tile.x) >= r.x && int(tile.x) <= r.z && int(tile.y) >= r.y && int(tile.y) <= r.w;
+    bool hit = int(range.z) >= r.x && int(range.x) <= r.z && int(range.w) >= r.y && int(range.y) <= r.w;
+    if (hit && uLevel != TL_LEVEL_COARSE) hit = depthBoundsPass(c, L.w, t);
     impBits = 0u;
-    if (hit && uPass == TL_PASS_IMPORTANCE) impBits = floatBitsToUint(tileImportance(rect, c, L.w, tile));
+    if (hit && uPass == TL_PASS_IMPORTANCE) impBits = floatBitsToUint(tileImportance(rect, c, L.w, range.xy));
     return hit;
 }
 
 void main() {
     uint lid = gl_LocalInvocationID.x;
     uvec2 tile = gl_WorkGroupID.xy;
-    uint t = tile.y * tilesX() + tile.x;
-    bool firstTile = t == 0u;
-    uint lightCount = uFrame.counts.x;
+    uint t;
+    uvec4 range;   // fine tiles x0, y0, x1, y1 this workgroup covers
+    if (uLevel == TL_LEVEL_COARSE) {
+        t = tile.y * uCoarseGrid.x + tile.x;
+        uvec2 f0 = tile * TL_COARSE_FACTOR;
+        range = uvec4(f0, min(f0 + uvec2(TL_COARSE_FACTOR - 1u), uvec2(tilesX(), tilesY()) - 1u));
+    } else {
+        t = tile.y * tilesX() + tile.x;
+        range = uvec4(tile, tile);
+    }
+    // Visible lights are counted by the first workgroup that sees all lights.
+    bool firstTile = t == 0u && uLevel != TL_LEVEL_FINE;
+    uint lightCount = uFrame.counts.x;   // from here on: the number of source entries
+    if (uLevel == TL_LEVEL_FINE) {
+        uvec4 ch = coarseHeaders[(tile.y / TL_COARSE_FACTOR) * uCoarseGrid.x + tile.x / TL_COARSE_FACTOR].data;
+        if (ch.z == 0u) {   // complete coarse list (else: it overflowed, test all lights)
+            gFromList = true;
+            gSrcOffset = ch.x;
+            lightCount = ch.y;
+        }
+    }
     // Where this tile's list goes and how much of it may be written.
     uint offset = t * uDepth;
     uint room = uDepth;
@@ -80,11 +123,11 @@ void main() {
     if (lid == 0u) sVisible = 0u;
     uint base = 0u;   // hits in earlier batches (uniform across the group)
     for (uint b = 0u; b < lightCount; b += N) {
-        uint id = b + lid;
-        stage(id, lightCount);
+        uint k = b + lid;
+        uint id = stage(k, lightCount);
         bool hit = false, visible = false;
         uint bits;
-        if (id < lightCount) hit = testStaged(tile, visible, bits);
+        if (k < lightCount) hit = testStaged(range, t, visible, bits);
         if (visible && firstTile) atomicAdd(sVisible, 1u);   // shared memory only
         uint total;
         uint incl = scanInclusive(hit ? 1u : 0u, total);
@@ -102,11 +145,11 @@ void main() {
             sHist[lid] = 0u;    // N == 256 bins
             barrier();
             for (uint b = 0u; b < lightCount; b += N) {
-                uint id = b + lid;
-                stage(id, lightCount);
+                uint k = b + lid;
+                stage(k, lightCount);
                 bool visible;
                 uint bits;
-                if (id < lightCount && testStaged(tile, visible, bits) && (bits & mask) == prefix)
+                if (k < lightCount && testStaged(range, t, visible, bits) && (bits & mask) == prefix)
                     atomicAdd(sHist[(bits >> uint(shift)) & 255u], 1u);
                 barrier();
             }
@@ -129,11 +172,11 @@ void main() {
         // Keep importance > T, and the first `need` ties at T in ascending id.
         uint keptBase = 0u, eqBase = 0u;
         for (uint b = 0u; b < lightCount; b += N) {
-            uint id = b + lid;
-            stage(id, lightCount);
+            uint k = b + lid;
+            uint id = stage(k, lightCount);
             bool visible, hit = false;
             uint bits = 0u;
-            if (id < lightCount) hit = testStaged(tile, visible, bits);
+            if (k < lightCount) hit = testStaged(range, t, visible, bits);
             bool above = hit && bits > prefix;
             bool eq = hit && bits == prefix;
             uint eqTotal, keptTotal;

@@ -8,6 +8,8 @@
 //   TL_PASS_COUNT  unbounded pass 1: atomicAdd(count[t]) only (then tile_scan.comp)
 //   TL_PASS_FILL   unbounded pass 3: slot = atomicAdd(cursor[t]), written at the scanned
 //                  offset when slot < the header's (possibly capacity-clamped) count
+// Depth bounds (uDepthMode): a tile of the rect is skipped when the light fails its
+// depthBoundsPass() (tile_cull_common.glsl).
 #include "tile_cull_common.glsl"
 
 layout(local_size_x = TL_ATOMIC_GROUP_SIZE) in;
@@ -21,11 +23,14 @@ void main() {
     uint id = gl_GlobalInvocationID.x;
     if (id >= uFrame.counts.x) return;
     bool visible;
-    ivec4 r = lightTileRect(lights[id].posRadius, visible);
+    vec4 L = lights[id].posRadius, rect;
+    vec3 c;
+    ivec4 r = lightTileRect(L, visible, rect, c);
     if (visible && uPass != TL_PASS_FILL) atomicAdd(cullStats.x, 1u);
     for (int ty = r.y; ty <= r.w; ++ty) {
         for (int tx = r.x; tx <= r.z; ++tx) {
             uint t = uint(ty) * tilesX() + uint(tx);
+            if (!depthBoundsPass(c, L.w, t)) continue;
             if (uPass == TL_PASS_DROP) {
                 uint slot = atomicAdd(tileCounts[t], 1u);
                 if (slot < uDepth) tileIndices[t * uDepth + slot] = id;

@@ -1,6 +1,7 @@
 // tile_cull_common.glsl: what both GPU tilers share — the frame block and lights, the
-// uniforms, and one light's tile rectangle by the same maths as the CPU binner
-// (frustum cull, then the chosen light_bounds.h method, then tl_pixelRectToTiles).
+// uniforms, one light's tile rectangle by the same maths as the CPU binner
+// (frustum cull, then the chosen light_bounds.h method, then tl_pixelRectToTiles), and the
+// depth-bounds test against the per-tile range tile_depth.comp wrote (uDepthMode).
 #ifndef TL_TILE_CULL_COMMON_GLSL
 #define TL_TILE_CULL_COMMON_GLSL
 #include "frame.glsl"
@@ -11,6 +12,15 @@ layout(location = 0) uniform uint uBounds;    // TL_LOC_BOUNDS
 layout(location = 1) uniform uint uDepth;     // TL_LOC_DEPTH
 layout(location = 2) uniform uint uPass;      // TL_LOC_PASS
 layout(location = 3) uniform uint uCapacity;  // TL_LOC_CAPACITY
+layout(location = 4) uniform uint uDepthMode; // TL_LOC_DEPTH_MODE: TL_DEPTHB_*
+layout(location = 5) uniform uint uLevel;     // TL_LOC_LEVEL: TL_LEVEL_* (ordered tiler)
+layout(location = 6) uniform uint uScanTiles; // TL_LOC_SCAN_TILES (0 = the frame's tiles)
+layout(location = 7) uniform uvec2 uCoarseGrid; // TL_LOC_COARSE_GRID
+
+// Per tile uvec4(floatBits(zmin), floatBits(zmax), geometry mask, 0): view distances of the
+// opaque depth buffer (gpu_shared.h: vec4(zmin, zmax, ..)); zmin > zmax: no geometry.
+// Declared as uints so the mask's bits never pass through a float register.
+layout(std430, binding = 3) buffer TileDepthBlock { uvec4 tileDepth[]; };   // TL_SSBO_TILE_DEPTH
 
 layout(std430, binding = 4) buffer CullStatsBlock { uvec4 cullStats; };   // TL_SSBO_CULL_STATS
 
@@ -37,6 +47,44 @@ ivec4 lightTileRect(vec4 L, out bool visible) {
     vec4 rect;
     vec3 c;
     return lightTileRect(L, visible, rect, c);
+}
+
+// ---- Depth bounds ------------------------------------------------------------------------
+// Padding of a light's depth interval (relative to |distance| + r): float error of the
+// depth buffer's linearisation and of the view transform; it only ever keeps more lights.
+const float TL_DEPTH_PAD = 2e-3;
+
+// Cell 0..31 of view distance d in [zmin, zmax] (2.5D culling, Harada). Monotonic in d, so a
+// sample inside a light's interval always lands in a cell inside the light's cell span.
+uint depthCell(float d, float zmin, float zmax) {
+    float w = (zmax - zmin) * (1.0 / 32.0);
+    if (!(w > 0.0)) return 0u;
+    return uint(clamp(floor((d - zmin) / w), 0.0, 31.0));
+}
+
+// Cells c0..c1 (inclusive) as a mask.
+uint cellSpanMask(uint c0, uint c1) {
+    uint hi = c1 >= 31u ? 0xffffffffu : (1u << (c1 + 1u)) - 1u;
+    return hi & ~((1u << c0) - 1u);
+}
+
+// Does a light (view-space centre c, radius r) pass tile t's depth bounds under uDepthMode?
+bool depthBoundsPass(vec3 c, float r, uint t) {
+    if (uDepthMode == TL_DEPTHB_OFF) return true;
+    uvec4 b = tileDepth[t];
+    float zmin = uintBitsToFloat(b.x), zmax = uintBitsToFloat(b.y);
+    bool empty = zmin > zmax;
+    float d = -c.z;
+    float pad = TL_DEPTH_PAD * (abs(d) + r);
+    float lo = d - r - pad, hi = d + r + pad;
+    if (uDepthMode == TL_DEPTHB_MAX_ONLY) return empty || lo <= zmax;   // transparent: [near, zmax]
+    if (empty || hi < zmin || lo > zmax) return false;
+    if (uDepthMode == TL_DEPTHB_MINMAX) return true;
+    // One extra cell each side: the two shaders' cell maths may round differently.
+    uint c0 = depthCell(lo, zmin, zmax), c1 = depthCell(hi, zmin, zmax);
+    c0 = c0 > 0u ? c0 - 1u : 0u;
+    c1 = min(c1 + 1u, 31u);
+    return (b.z & cellSpanMask(c0, c1)) != 0u;
 }
 
 // Importance of a light for tile (tx, ty), as CpuBinner's tileImportance without row

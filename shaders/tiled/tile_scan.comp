@@ -18,7 +18,7 @@ shared uint sScan[TL_SCAN_GROUP_SIZE];
 void main() {
     const uint N = TL_SCAN_GROUP_SIZE;
     uint lid = gl_LocalInvocationID.x;
-    uint tiles = tileCount();
+    uint tiles = uScanTiles != 0u ? uScanTiles : tileCount();   // coarse lists: their own count
     uint chunk = (tiles + N - 1u) / N;
     uint t0 = min(lid * chunk, tiles);
     uint t1 = min(t0 + chunk, tiles);
