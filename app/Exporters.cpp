@@ -38,6 +38,7 @@ const StatCol STAT_COLS[] = {
     {"max_tile_lights", &FrameStats::maxTileLights}, {"mean_tile_lights", &FrameStats::meanTileLights},
     {"saturated_tiles", &FrameStats::saturatedTiles}, {"dropped_refs", &FrameStats::droppedRefs},
     {"upload_bytes", &FrameStats::uploadBytes},    {"tile_memory_bytes", &FrameStats::tileMemoryBytes},
+    {"active_tiler_gpu", &FrameStats::activeTiler},
 };
 // Settings columns come first in this order, then every other csv-flagged field.
 const char* LEAD_KEYS[] = {"renderer", "scene", "lights", "tile_size", "tile_depth", "msaa", "width", "height"};

@@ -59,9 +59,9 @@ std::string Lab::apply(const Settings& in) {
         mCamera.nearPlane = mScene->nearPlane;
         mCamera.farPlane = mScene->farPlane;
     }
-    if (mFirst || s.renderer != old.renderer) {
+    if (mFirst || s.renderer != old.renderer || s.compareTilers != old.compareTilers) {
         std::string e;
-        auto r = makeRenderer(s.renderer, e);
+        auto r = makeRenderer(s.renderer, s.compareTilers, e);
         if (!r) {
             if (err.empty()) err = e;
             s.renderer = old.renderer;

@@ -19,6 +19,7 @@ struct Settings {
     float fitTo = 0.0f;                      // glTF: scale so the largest extent is this (0 = as is)
     // Renderer
     std::string renderer = "tiled-gpu";      // the default: per-tile compute culling
+    bool compareTilers = false;              // shadow run of the other tiler (tiled-cpu / tiled-gpu)
     // Lights
     int lights = 1024;
     float lightRadius = 0.0f;                // 0 = the scene's suggested radius

@@ -26,6 +26,7 @@ struct FrameStats {
     double droppedRefs = NA;
     double uploadBytes = NA;
     double tileMemoryBytes = NA;
+    double activeTiler = NA;      // tiler comparison / tiled-auto: 0 = CPU lists shaded, 1 = GPU
 };
 
 }  // namespace tl

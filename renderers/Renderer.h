@@ -63,5 +63,7 @@ public:
 std::vector<std::string> rendererNames();
 // nullptr + message for an unknown name.
 std::unique_ptr<Renderer> makeRenderer(const std::string& name, std::string& error);
+// compareTilers: tiled-cpu / tiled-gpu also build the lists with the other tiler each frame.
+std::unique_ptr<Renderer> makeRenderer(const std::string& name, bool compareTilers, std::string& error);
 
 }  // namespace tl

@@ -2,6 +2,7 @@
 // Settings (app/Settings.cpp); tests check the two lists agree.
 #include "DeferredRenderer.h"
 #include "ForwardRenderer.h"
+#include "TiledAutoRenderer.h"
 #include "TiledCpuRenderer.h"
 #include "TiledDeferredRenderer.h"
 #include "TiledGpuRenderer.h"
@@ -9,9 +10,16 @@
 
 namespace tl {
 
-std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "deferred", "tiled-deferred"}; }
+std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "tiled-auto", "deferred", "tiled-deferred"}; }
+
+std::unique_ptr<Renderer> makeRenderer(const std::string& name, bool compareTilers, std::string& error) {
+    if (compareTilers && name == "tiled-cpu") return std::make_unique<TiledAutoRenderer>(TiledAutoRenderer::Policy::FixedCpu);
+    if (compareTilers && name == "tiled-gpu") return std::make_unique<TiledAutoRenderer>(TiledAutoRenderer::Policy::FixedGpu);
+    return makeRenderer(name, error);
+}
 
 std::unique_ptr<Renderer> makeRenderer(const std::string& name, std::string& error) {
+    if (name == "tiled-auto") return std::make_unique<TiledAutoRenderer>(TiledAutoRenderer::Policy::Auto);
     if (name == "forward") return std::make_unique<ForwardRenderer>();
     if (name == "tiled-cpu") return std::make_unique<TiledCpuRenderer>();
     if (name == "tiled-gpu") return std::make_unique<TiledGpuRenderer>(TiledGpuRenderer::Mode::Ordered);

@@ -26,6 +26,10 @@ public:
     const binning::TileLists* tileLists() const override { return &mLists; }
     GLuint tileHeaderBuffer() const override;
 
+    // Only the CPU binning (timed into cpu_tiling_ms), no upload, no shading: the shadow run
+    // of the tiler comparison (TiledAutoRenderer).
+    void binOnly(FrameContext& ctx) { binLights(ctx); }
+
 private:
     void binLights(FrameContext& ctx);
     void uploadCompact(FrameContext& ctx);

@@ -423,6 +423,16 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     mRendered = true;
 }
 
+void TiledGpuRenderer::cullOnly(FrameContext& ctx) {
+    gl::DebugGroup g("shadow: GPU tiling");
+    mListsValid = false;
+    configure(ctx);
+    collectReadback(ctx);
+    cull(ctx);
+    queueReadback();
+    mRendered = true;
+}
+
 uint32_t TiledGpuRenderer::coarseOverflowTiles() const {
     if (!mRendered || !mTwoLevel) return 0;
     std::vector<glm::uvec4> h(size_t(mCoarseX) * mCoarseY);

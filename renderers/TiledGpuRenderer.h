@@ -87,6 +87,10 @@ public:
     // Test hook (synchronous readback): coarse tiles of the last frame whose list overflowed
     // the coarse capacity (their fine tiles then tested all lights).
     uint32_t coarseOverflowTiles() const;
+    // Only the culling passes (timed into gpu_tiling_ms) into this renderer's own lists, no
+    // shading: the shadow run of the tiler comparison. Depth bounds read the depth buffer the
+    // active renderer's pre-pass left in the targets.
+    void cullOnly(FrameContext& ctx);
 
 private:
     // One set of tile lists and its scratch: the opaque lists, the transparent pass's lists

@@ -111,6 +111,14 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
             }
         }
     }
+    // Tiler comparison / tiled-auto: mark every switch of the active tiler.
+    for (size_t i = 1; i < n; ++i) {
+        double a0 = recent[i - 1]->activeTiler, a1 = recent[i]->activeTiler;
+        if (std::isnan(a0) || std::isnan(a1) || a0 == a1) continue;
+        float x = a.x + (b.x - a.x) * float(i) / float(n - 1);
+        dl->AddLine(ImVec2(x, a.y), ImVec2(x, b.y), IM_COL32(255, 80, 80, 220), 2.0f);
+        dl->AddText(ImVec2(x + 2, a.y), IM_COL32(255, 80, 80, 255), a1 > 0.5 ? "-> GPU" : "-> CPU");
+    }
     ImGui::InvisibleButton("graph", size);
     if (ImGui::IsItemHovered() && n >= 2) {
         float mx = ImGui::GetIO().MousePos.x;

@@ -1,0 +1,70 @@
+// Tiler comparison and tiled-auto: both tilers are timed on the same frames, the image is
+// still the forward image, and the active tiler is recorded per frame.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "GlTestEnv.h"
+
+using namespace tl;
+
+namespace {
+std::vector<uint8_t> renderFrames(Settings s, int frames, std::vector<FrameRecord>* rows) {
+    Lab lab;
+    EXPECT_EQ(lab.apply(s), "");
+    lab.useScene(test::makeTestRoom());
+    LightParams p;
+    p.count = uint32_t(s.lights);
+    p.radiusMin = 1.5f;
+    p.radiusMax = 3.0f;
+    p.seed = 3;
+    SceneData room = *test::makeTestRoom();
+    lab.useLights(generateLights(room, p));
+    for (int i = 0; i < frames; ++i) lab.frame(1.0 / 60.0);
+    lab.finishTimings();
+    if (rows) *rows = lab.history();
+    return lab.targets().readLdr();
+}
+}  // namespace
+
+TEST(TilerComparison, BothTilersTimedEveryFrameAndImageIsForward) {
+    test::glContext();
+    Settings s;
+    s.width = 128;
+    s.height = 80;
+    s.lights = 48;
+    s.tileDepth = 1024;
+    s.renderer = "forward";
+    auto ref = renderFrames(s, 1, nullptr);
+    for (const char* r : {"tiled-cpu", "tiled-gpu"}) {
+        s.renderer = r;
+        s.compareTilers = true;
+        std::vector<FrameRecord> rows;
+        auto img = renderFrames(s, 4, &rows);
+        ASSERT_EQ(rows.size(), 4u);
+        for (const FrameRecord& f : rows) {
+            EXPECT_FALSE(std::isnan(f.stats.cpuTilingMs)) << r << " frame " << f.stats.frame;
+            EXPECT_FALSE(std::isnan(f.stats.gpuTilingMs)) << r << " frame " << f.stats.frame;
+            EXPECT_EQ(f.stats.activeTiler, std::string(r) == "tiled-gpu" ? 1.0 : 0.0);
+        }
+        auto d = test::diffImages(ref, img, 1);
+        EXPECT_EQ(d.differing, 0) << r << " max diff " << d.maxDiff;
+    }
+}
+
+TEST(TiledAuto, RendersTheForwardImageAndRecordsTheActiveTiler) {
+    test::glContext();
+    Settings s;
+    s.width = 128;
+    s.height = 80;
+    s.lights = 48;
+    s.tileDepth = 1024;
+    s.renderer = "forward";
+    auto ref = renderFrames(s, 1, nullptr);
+    s.renderer = "tiled-auto";
+    std::vector<FrameRecord> rows;
+    auto img = renderFrames(s, 3, &rows);
+    for (const FrameRecord& f : rows) EXPECT_FALSE(std::isnan(f.stats.activeTiler));
+    auto d = test::diffImages(ref, img, 1);
+    EXPECT_EQ(d.differing, 0) << "max diff " << d.maxDiff;
+}
