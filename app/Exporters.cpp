@@ -39,6 +39,8 @@ const StatCol STAT_COLS[] = {
     {"saturated_tiles", &FrameStats::saturatedTiles}, {"dropped_refs", &FrameStats::droppedRefs},
     {"upload_bytes", &FrameStats::uploadBytes},    {"tile_memory_bytes", &FrameStats::tileMemoryBytes},
     {"active_tiler_gpu", &FrameStats::activeTiler},
+    {"error_pixels", &FrameStats::errorPixels},    {"error_max", &FrameStats::errorMax},
+    {"error_ms", &FrameStats::errorMs},
 };
 // Settings columns come first in this order, then every other csv-flagged field.
 const char* LEAD_KEYS[] = {"renderer", "scene", "lights", "tile_size", "tile_depth", "msaa", "width", "height"};

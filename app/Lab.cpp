@@ -1,5 +1,6 @@
 #include "Lab.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -177,16 +178,62 @@ void Lab::frame(double dt) {
     mTimers.frame.begin(mFrame);
     mRenderer->render(ctx);
     mTargets.resolveAndTonemap(mSettings.exposure);
-    if (mSettings.overlay != "none" && mRenderer->tileHeaderBuffer()) {
+    if ((mSettings.overlay == "count" || mSettings.overlay == "saturation") && mRenderer->tileHeaderBuffer()) {
         float scale = float(mSettings.tileDepth);
         if (mSettings.overlay == "saturation") scale = 64.0f;
         mTargets.drawOverlay(mSettings.overlay, mRenderer->tileHeaderBuffer(), mFrameUbo.id(), mSettings.overlayOpacity, scale,
                              mSettings.tileGrid);
     }
     mTimers.frame.end();
+    if (mSettings.overlay == "error") errorOverlay(stats, view, proj);
     stats.cpuFrameMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     ++mFrame;
     collectTimers();
+}
+
+// The error overlay: renders the forward image of this very frame (same lights, camera,
+// targets size), compares the final images on the CPU and paints the differences,
+// amplified 8x on a yellow-to-red ramp, over a darkened copy of the image.
+void Lab::errorOverlay(FrameStats& stats, const glm::mat4& view, const glm::mat4& proj) {
+    auto t0 = Clock::now();
+    gl::DebugGroup g("overlay: error against forward");
+    if (!mReference) {
+        std::string e;
+        mReference = makeRenderer("forward", e);
+    }
+    mRefTargets.ensure(mSettings.width, mSettings.height, mSettings.msaa);
+    FrameStats refStats;
+    FrameContext rctx{mSettings, *mGpuScene, mRefTargets, view, proj, mCamera.position, mFrameUbo.id(),
+                      mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, refStats, mRefTimers};
+    mReference->render(rctx);
+    mRefTargets.resolveAndTonemap(mSettings.exposure);
+    std::vector<uint8_t> img = mTargets.readLdr(), ref = mRefTargets.readLdr();
+    int wrong = 0, worst = 0;
+    float op = mSettings.overlayOpacity;
+    for (size_t i = 0; i + 3 < img.size(); i += 4) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(img[i + c]) - int(ref[i + c])));
+        worst = std::max(worst, d);
+        float gray = (0.3f * img[i] + 0.59f * img[i + 1] + 0.11f * img[i + 2]) * 0.5f;
+        float o[3] = {gray, gray, gray};
+        if (d > 1) {
+            ++wrong;
+            float t = std::min(1.0f, float(d) * 8.0f / 255.0f);
+            o[0] = 255.0f;
+            o[1] = 230.0f * (1.0f - t);
+            o[2] = 0.0f;
+        }
+        for (int c = 0; c < 3; ++c) img[i + c] = uint8_t(std::clamp(img[i + c] * (1 - op) + o[c] * op, 0.0f, 255.0f));
+    }
+    // Back into the final image (GL rows are bottom first).
+    size_t row = size_t(mSettings.width) * 4;
+    std::vector<uint8_t> flipped(img.size());
+    for (int y = 0; y < mSettings.height; ++y) std::memcpy(&flipped[y * row], &img[(mSettings.height - 1 - y) * row], row);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTextureSubImage2D(mTargets.ldrColor(), 0, 0, 0, mSettings.width, mSettings.height, GL_RGBA, GL_UNSIGNED_BYTE, flipped.data());
+    stats.errorPixels = wrong;
+    stats.errorMax = worst;
+    stats.errorMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
 void Lab::finishTimings() {

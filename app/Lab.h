@@ -65,6 +65,7 @@ private:
     void regenerateLights();
     void uploadLights();
     void collectTimers();
+    void errorOverlay(FrameStats& stats, const glm::mat4& view, const glm::mat4& proj);
     FrameStats* statsOf(uint64_t frame);
 
     Settings mSettings;
@@ -79,6 +80,10 @@ private:
     Camera mCamera;
     std::unique_ptr<Renderer> mRenderer;
     RenderTargets mTargets;
+    // --overlay error: the brute-force forward image of the same frame, rendered on demand.
+    std::unique_ptr<Renderer> mReference;
+    RenderTargets mRefTargets;
+    PassTimers mRefTimers;
     PassTimers mTimers;
     std::vector<FrameRecord> mHistory;
     uint64_t mFrame = 0;

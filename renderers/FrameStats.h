@@ -26,6 +26,9 @@ struct FrameStats {
     double droppedRefs = NA;
     double uploadBytes = NA;
     double tileMemoryBytes = NA;
+    double errorPixels = NA;      // --overlay error: pixels differing from forward by > 1/255
+    double errorMax = NA;         //   the worst channel difference (0..255)
+    double errorMs = NA;          //   CPU wall time of the reference render + comparison
     double activeTiler = NA;      // tiler comparison / tiled-auto: 0 = CPU lists shaded, 1 = GPU
 };
 

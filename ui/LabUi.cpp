@@ -262,6 +262,10 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
                 ImGui::TextColored(ImVec4(1, 0, 1, 1), "magenta = exactly at the cap"); ImGui::SameLine();
                 ImGui::TextUnformatted(", white = over the cap (dropped)");
                 ImGui::TextColored(ImVec4(1, 0.6f, 0.1f, 1), "saturation: yellow 1 dropped -> red 64+ dropped");
+                ImGui::TextColored(ImVec4(1, 0.3f, 0.1f, 1), "error: pixels off the forward image by > 1/255, yellow -> red = 1..32/255");
+                if (!recent.empty() && !std::isnan(recent.back()->errorPixels))
+                    ImGui::Text("wrong pixels %.0f, worst %.0f/255, cost %.1f ms (forward render + compare)",
+                                recent.back()->errorPixels, recent.back()->errorMax, recent.back()->errorMs);
             }
             if (std::string(g) == "Quality") ImGui::Checkbox("render size follows window", &st.matchWindow);
             drawSettingsFields(s, g);

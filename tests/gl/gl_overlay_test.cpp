@@ -1,0 +1,65 @@
+// Overlays: the error overlay finds no wrong pixel where nothing drops and finds them
+// exactly when tiles drop lights; heatmap overlays change the image only when asked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "GlTestEnv.h"
+#include "TileGrid.h"
+
+using namespace tl;
+
+namespace {
+FrameStats renderWith(Settings s, std::vector<uint8_t>* img = nullptr) {
+    test::glContext();
+    Lab lab;
+    EXPECT_EQ(lab.apply(s), "");
+    lab.frame(0);
+    lab.finishTimings();
+    if (img) *img = lab.targets().readLdr();
+    return lab.history().back().stats;
+}
+Settings base() {
+    Settings s;
+    s.scene = "atrium";
+    s.width = 160;
+    s.height = 96;
+    s.lights = 128;
+    s.renderer = "tiled-cpu";
+    return s;
+}
+}  // namespace
+
+TEST(Overlay, ErrorIsZeroWhenNothingDrops) {
+    Settings s = base();
+    s.tileDepth = 4096;
+    s.overlay = "error";
+    FrameStats st = renderWith(s);
+    EXPECT_EQ(st.droppedRefs, 0);
+    EXPECT_EQ(st.errorPixels, 0);
+    EXPECT_LE(st.errorMax, 1);
+    EXPECT_FALSE(std::isnan(st.errorMs));
+}
+
+TEST(Overlay, ErrorFindsTheSaturationArtefacts) {
+    Settings s = base();
+    s.lights = 512;
+    s.lightDistribution = "clusters";
+    s.tileDepth = 2;
+    s.overlay = "error";
+    FrameStats st = renderWith(s);
+    EXPECT_GT(st.droppedRefs, 0);
+    EXPECT_GT(st.errorPixels, 0);
+    EXPECT_GT(st.errorMax, 1);
+}
+
+TEST(Overlay, CountOverlayChangesTheImageOnlyWhenOn) {
+    Settings s = base();
+    std::vector<uint8_t> plain, plain2, over;
+    renderWith(s, &plain);
+    renderWith(s, &plain2);
+    s.overlay = "count";
+    renderWith(s, &over);
+    EXPECT_EQ(test::diffImages(plain, plain2, 0).differing, 0);
+    EXPECT_GT(test::diffImages(plain, over, 1).differing, 0);
+}
