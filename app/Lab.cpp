@@ -36,6 +36,9 @@ std::string Lab::loadScene(const Settings& s) {
 }
 
 std::string Lab::apply(const Settings& in) {
+    // Out-of-range values and structures over the memory budget are refused as a whole:
+    // the window keeps running with the previous settings.
+    if (std::string e = validate(in); !e.empty()) return e;
     Settings s = in;
     std::string err;
     const Settings old = mSettings;

@@ -38,6 +38,7 @@ std::vector<SettingsField> makeFields() {
           {"thesis", "fast"}, false, true),
         F("cpu_layout", cpuLayout, "Tiling", "Upload layout of CPU tile lists: the thesis's 3D texture, or compact SSBO lists", 0, 0,
           {"texture3d", "compact"}, false, true),
+        F("tile_memory_budget_mb", tileMemoryBudgetMb, "Tiling", "Refuse tile lists larger than this (MiB): tiles x depth x 4 bytes", 1, 1 << 20),
         F("cpu_threads", cpuThreads, "Tiling", "Threads of the fast CPU tiler (0 = all cores)", 0, 256),
         F("width", width, "Quality", "Render width in pixels", 16, 16384, {}, false, true),
         F("height", height, "Quality", "Render height in pixels", 16, 16384, {}, false, true),
@@ -113,9 +114,21 @@ static std::string checkField(const Settings& s, const SettingsField& f) {
     }, f.member);
 }
 
+uint64_t tileListBytes(const Settings& s) {
+    if (s.overflow == "unbounded" || s.tileSize <= 0) return 0;
+    uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) * uint64_t((s.height + s.tileSize - 1) / s.tileSize);
+    return tiles * (uint64_t(s.tileDepth) + 1) * 4;
+}
+
 std::string validate(const Settings& s) {
     for (const SettingsField& f : settingsFields())
         if (std::string e = checkField(s, f); !e.empty()) return e;
+    if (uint64_t need = tileListBytes(s); need > uint64_t(s.tileMemoryBudgetMb) << 20) {
+        uint64_t tiles = need / ((uint64_t(s.tileDepth) + 1) * 4);
+        return "tile_depth: " + std::to_string(s.tileDepth) + " lights per tile x " + std::to_string(tiles) + " tiles needs " +
+               std::to_string((need + (1 << 20) - 1) >> 20) + " MiB of tile lists, over the budget of " +
+               std::to_string(s.tileMemoryBudgetMb) + " MiB (raise --tile-memory-budget-mb, lower the depth, or use --overflow unbounded)";
+    }
     if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8) return "msaa: " + std::to_string(s.msaa) + " is not one of 1, 2, 4, 8";
     return "";
 }

@@ -38,6 +38,7 @@ struct Settings {
     std::string cpuTiler = "fast";
     std::string cpuLayout = "compact";
     int cpuThreads = 0;                      // 0 = all cores
+    int tileMemoryBudgetMb = 2048;           // fixed-depth tile lists larger than this are refused
     // Quality
     int width = 1280;
     int height = 720;
@@ -71,6 +72,10 @@ struct SettingsField {
 const std::vector<SettingsField>& settingsFields();
 const SettingsField* findField(const std::string& key);
 std::string cliFlag(const SettingsField& f);   // "--tile-size"
+
+// Bytes the fixed-depth tile lists of these settings need (tiles x depth x 4 bytes, plus
+// the 3D texture layout's count layer); 0 for unbounded lists (they grow with the refs).
+uint64_t tileListBytes(const Settings& s);
 
 // Checks every field against its range/choices; returns "" or a message naming the key,
 // the value and what is allowed.

@@ -7,7 +7,8 @@ SUDO=""
 PKGS=(build-essential cmake ninja-build pkg-config
       libglfw3-dev libglm-dev libimgui-dev libtinygltf-dev libstb-dev libepoxy-dev
       nlohmann-json3-dev libcli11-dev libgtest-dev libbenchmark-dev
-      libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri mesa-utils xvfb xauth)
+      libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri mesa-utils xvfb xauth
+      clang libclang-rt-dev)
 missing=()
 for p in "${PKGS[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -60,3 +60,21 @@ TEST(Settings, CsvHasRequiredColumnsInOrder) {
     for (const SettingsField& f : settingsFields())
         if (f.csv) EXPECT_NE(std::find(cols.begin(), cols.end(), f.key), cols.end()) << f.key;
 }
+
+TEST(Settings, TileListsOverTheMemoryBudgetAreRefusedWithTheSize) {
+    Settings s;
+    s.width = 16384;
+    s.height = 16384;
+    s.tileSize = 4;
+    s.tileDepth = 65535;
+    std::string e = validate(s);
+    EXPECT_NE(e.find("needs 4194304 MiB of tile lists, over the budget of 2048 MiB"), std::string::npos) << e;
+    s.overflow = "unbounded";
+    EXPECT_EQ(validate(s), "") << "unbounded lists grow with the refs and are not refused up front";
+    Settings ok;
+    EXPECT_EQ(validate(ok), "");
+    // Through the same path as the CLI and presets: refused, settings unchanged.
+    Settings t;
+    EXPECT_NE(applyJson(t, nlohmann::json{{"width", 16384}, {"height", 16384}, {"tile_size", 4}, {"tile_depth", 65535}}), "");
+    EXPECT_TRUE(t == Settings{});
+}
