@@ -40,7 +40,7 @@ const StatCol STAT_COLS[] = {
     {"upload_bytes", &FrameStats::uploadBytes},    {"tile_memory_bytes", &FrameStats::tileMemoryBytes},
     {"active_tiler_gpu", &FrameStats::activeTiler},
     {"error_pixels", &FrameStats::errorPixels},    {"error_max", &FrameStats::errorMax},
-    {"error_ms", &FrameStats::errorMs},
+    {"error_ms", &FrameStats::errorMs},            {"waste_share", &FrameStats::wasteShare},
 };
 // Settings columns come first in this order, then every other csv-flagged field.
 const char* LEAD_KEYS[] = {"renderer", "scene", "lights", "tile_size", "tile_depth", "msaa", "width", "height"};

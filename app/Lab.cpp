@@ -181,6 +181,14 @@ void Lab::frame(double dt) {
     mTimers.frame.begin(mFrame);
     mRenderer->render(ctx);
     mTargets.resolveAndTonemap(mSettings.exposure);
+    if (mSettings.overlay == "waste" && mRenderer->tileHeaderBuffer() && mRenderer->tileIndexBuffer()) {
+        uint32_t S = uint32_t(mSettings.tileSize);
+        auto [wasted, listed] = mTargets.computeWaste(mRenderer->tileHeaderBuffer(), mRenderer->tileIndexBuffer(), mLightBuffer.id(),
+                                                      mFrameUbo.id(), glm::inverse(proj * view), (uint32_t(mSettings.width) + S - 1) / S,
+                                                      (uint32_t(mSettings.height) + S - 1) / S);
+        stats.wasteShare = listed ? double(wasted) / double(listed) : 0.0;
+        mTargets.drawOverlay("waste", mTargets.wasteBuffer(), mFrameUbo.id(), mSettings.overlayOpacity, 1.0f, mSettings.tileGrid);
+    }
     if ((mSettings.overlay == "count" || mSettings.overlay == "saturation") && mRenderer->tileHeaderBuffer()) {
         float scale = float(mSettings.tileDepth);
         if (mSettings.overlay == "saturation") scale = 64.0f;

@@ -29,6 +29,7 @@ struct FrameStats {
     double errorPixels = NA;      // --overlay error: pixels differing from forward by > 1/255
     double errorMax = NA;         //   the worst channel difference (0..255)
     double errorMs = NA;          //   CPU wall time of the reference render + comparison
+    double wasteShare = NA;       // --overlay waste: listed light refs reaching no visible pixel / all refs
     double activeTiler = NA;      // tiler comparison / tiled-auto: 0 = CPU lists shaded, 1 = GPU
 };
 

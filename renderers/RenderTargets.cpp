@@ -16,6 +16,13 @@ void RenderTargets::ensure(int w, int h, int samples) {
                                     {{"TL_OVERLAY_SATURATION", "0"}});
         mOverlaySaturation = gl::Program("overlay: dropped lights per tile", {{GL_VERTEX_SHADER, "post/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "post/overlay.frag"}},
                                          {{"TL_OVERLAY_SATURATION", "1"}});
+        mOverlayWaste = gl::Program("overlay: wasted list entries", {{GL_VERTEX_SHADER, "post/fullscreen.vert"}, {GL_FRAGMENT_SHADER, "post/overlay.frag"}},
+                                    {{"TL_OVERLAY_WASTE", "1"}});
+        mWasteSingle = gl::Program("waste per tile", {{GL_COMPUTE_SHADER, "post/waste.comp"}}, {{"TL_MSAA", "0"}});
+        mWasteMs = gl::Program("waste per tile (MSAA)", {{GL_COMPUTE_SHADER, "post/waste.comp"}}, {{"TL_MSAA", "1"}});
+        mOverlayWaste.build();
+        mWasteSingle.build();
+        mWasteMs.build();
         mOverlayCount.build();
         mOverlaySaturation.build();
         mEmptyVao = gl::makeVertexArray("fullscreen VAO");
@@ -73,7 +80,7 @@ void RenderTargets::resolveAndTonemap(float exposure) {
 }
 
 void RenderTargets::drawOverlay(const std::string& kind, GLuint tileHeaders, GLuint frameUbo, float opacity, float scale, bool grid) {
-    const gl::Program& p = kind == "saturation" ? mOverlaySaturation : mOverlayCount;
+    const gl::Program& p = kind == "saturation" ? mOverlaySaturation : kind == "waste" ? mOverlayWaste : mOverlayCount;
     if (!p.valid() || !tileHeaders) return;
     gl::DebugGroup g(kind == "saturation" ? "overlay: saturation" : "overlay: light count");
     glBindFramebuffer(GL_FRAMEBUFFER, mLdrFbo.id());
@@ -92,6 +99,30 @@ void RenderTargets::drawOverlay(const std::string& kind, GLuint tileHeaders, GLu
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
     glDisable(GL_BLEND);
+}
+
+std::pair<uint64_t, uint64_t> RenderTargets::computeWaste(GLuint headers, GLuint indices, GLuint lights, GLuint frameUbo,
+                                                          const glm::mat4& invViewProj, uint32_t tilesX, uint32_t tilesY) {
+    const gl::Program& p = mSamples > 1 ? mWasteMs : mWasteSingle;
+    size_t tiles = size_t(tilesX) * tilesY;
+    mWaste.reserve(tiles * 16);
+    if (!p.valid() || !headers || !indices || !tiles) return {0, 0};
+    gl::DebugGroup g("overlay: wasted list entries (compute)");
+    p.use();
+    glProgramUniformMatrix4fv(p.id(), 0, 1, GL_FALSE, &invViewProj[0][0]);
+    glBindBufferBase(GL_UNIFORM_BUFFER, gpu::TL_UBO_FRAME, frameUbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::TL_SSBO_LIGHTS, lights);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::TL_SSBO_TILE_HEADERS, headers);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, gpu::TL_SSBO_TILE_INDICES, indices);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, mWaste.id());
+    glBindTextureUnit(gpu::TL_TEX_DEPTH, mHdrDepth.id());
+    glDispatchCompute(tilesX, tilesY, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<glm::uvec4> w(tiles);
+    glGetNamedBufferSubData(mWaste.id(), 0, GLsizeiptr(tiles * 16), w.data());   // on demand: a stall is fine
+    uint64_t wasted = 0, listed = 0;
+    for (const glm::uvec4& v : w) { wasted += v.x; listed += v.y; }
+    return {wasted, listed};
 }
 
 std::vector<uint8_t> RenderTargets::readLdr() const {

@@ -8,6 +8,9 @@
 #include "Program.h"
 
 #include <string>
+#include <utility>
+
+#include <glm/glm.hpp>
 
 namespace tl {
 
@@ -26,6 +29,11 @@ public:
     void resolveAndTonemap(float exposure);
     // Draws a per-tile heatmap ("count" or "saturation") over the final image.
     void drawOverlay(const std::string& kind, GLuint tileHeaders, GLuint frameUbo, float opacity, float scale, bool grid);
+    // Computes per-tile wasted list entries (waste.comp) into an internal buffer and returns
+    // (wasted, listed) summed over the tiles; drawOverlay("waste", wasteBuffer(), ...) shows it.
+    std::pair<uint64_t, uint64_t> computeWaste(GLuint headers, GLuint indices, GLuint lights, GLuint frameUbo,
+                                               const glm::mat4& invViewProj, uint32_t tilesX, uint32_t tilesY);
+    GLuint wasteBuffer() const { return mWaste.id(); }
     // Reads the final image, top row first, RGBA8.
     std::vector<uint8_t> readLdr() const;
     bool reloadShaders() { return mTonemap.reloadIfChanged(); }
@@ -36,7 +44,8 @@ private:
     gl::Framebuffer mHdrFbo, mResolvedFbo, mLdrFbo;
     gl::Texture mHdrColor, mHdrDepth, mResolvedColor, mLdrColor;
     gl::VertexArray mEmptyVao;
-    gl::Program mTonemap, mOverlayCount, mOverlaySaturation;
+    gl::Program mTonemap, mOverlayCount, mOverlaySaturation, mOverlayWaste, mWasteSingle, mWasteMs;
+    gl::DynamicBuffer mWaste{"waste per tile (overlay)"};
 };
 
 }  // namespace tl

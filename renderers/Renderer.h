@@ -55,6 +55,9 @@ public:
     // The GPU buffer of per-tile headers uvec4(offset, count, dropped, -) of the last frame
     // (overlays read it); 0 for renderers without tiles.
     virtual GLuint tileHeaderBuffer() const { return 0; }
+    // The flat light-index list those headers' offsets address; 0 when the lists are not
+    // in an SSBO (tiled-cpu's texture3d layout).
+    virtual GLuint tileIndexBuffer() const { return 0; }
     // Per-tile (zmin, zmax) view distances the last frame culled against (--depth-bounds);
     // empty when the renderer uses no depth bounds. zmin > zmax: a tile without geometry.
     virtual std::vector<glm::vec2> tileDepthBounds() const { return {}; }

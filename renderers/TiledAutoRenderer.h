@@ -26,6 +26,7 @@ public:
     std::string shaderErrors() const override;
     const binning::TileLists* tileLists() const override;
     GLuint tileHeaderBuffer() const override;
+    GLuint tileIndexBuffer() const override { return mUseGpu ? mGpu.tileIndexBuffer() : mCpu.tileIndexBuffer(); }
     std::vector<glm::vec2> tileDepthBounds() const override;
     bool usingGpu() const { return mUseGpu; }
     const std::vector<uint64_t>& switchFrames() const { return mSwitches; }

@@ -141,6 +141,7 @@ void TiledCpuRenderer::render(FrameContext& ctx) {
     gl::DebugGroup g("tiled-cpu");
     binLights(ctx);
     bool tex3d = ctx.settings.cpuLayout == "texture3d";
+    mLastTex3d = tex3d;
     {
         gl::DebugGroup u("upload tile lists");
         if (tex3d) {

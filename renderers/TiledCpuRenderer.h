@@ -25,6 +25,7 @@ public:
     std::string shaderErrors() const override;
     const binning::TileLists* tileLists() const override { return &mLists; }
     GLuint tileHeaderBuffer() const override;
+    GLuint tileIndexBuffer() const override { return mLastTex3d ? 0 : mIndices.id(); }
 
     // Only the CPU binning (timed into cpu_tiling_ms), no upload, no shading: the shadow run
     // of the tiler comparison (TiledAutoRenderer).
@@ -52,6 +53,7 @@ private:
     std::vector<uint16_t> mTex16Data;
     std::vector<uint32_t> mTex32Data;
     GLint mMax3d = 2048;
+    bool mLastTex3d = false;
 };
 
 }  // namespace tl

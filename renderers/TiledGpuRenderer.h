@@ -77,6 +77,8 @@ public:
     // Synchronous readback of the last frame's per-tile (zmin, zmax) view distances; empty
     // when depth bounds are off. A tile without geometry has zmin > zmax.
     std::vector<glm::vec2> tileDepthBounds() const override;
+    GLuint tileHeaderBuffer() const override { return mRendered ? mOpaque.headers.id() : 0; }
+    GLuint tileIndexBuffer() const override { return mRendered ? mOpaque.indices.id() : 0; }
 
     // Two-level culling above this many lights (ordered mode). Test hook: set it low to
     // compare both schemes on small inputs.

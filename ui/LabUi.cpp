@@ -265,6 +265,9 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
                 ImGui::TextColored(ImVec4(1, 0, 1, 1), "magenta = exactly at the cap"); ImGui::SameLine();
                 ImGui::TextUnformatted(", white = over the cap (dropped)");
                 ImGui::TextColored(ImVec4(1, 0.6f, 0.1f, 1), "saturation: yellow 1 dropped -> red 64+ dropped");
+                ImGui::TextColored(ImVec4(0.3f, 0.9f, 0.3f, 1), "waste: share of a tile's listed lights that reach none of its pixels, green 0%% -> red 100%%");
+                if (!recent.empty() && !std::isnan(recent.back()->wasteShare))
+                    ImGui::Text("wasted list entries: %.1f%% of all", 100.0 * recent.back()->wasteShare);
                 ImGui::TextColored(ImVec4(1, 0.3f, 0.1f, 1), "error: pixels off the forward image by > 1/255, yellow -> red = 1..32/255");
                 if (!recent.empty() && !std::isnan(recent.back()->errorPixels))
                     ImGui::Text("wrong pixels %.0f, worst %.0f/255, cost %.1f ms (forward render + compare)",

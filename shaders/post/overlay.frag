@@ -5,6 +5,7 @@
 //                          (lights were dropped) — AMD ForwardPlus11's convention
 //   TL_OVERLAY_SATURATION  dropped lights per tile, transparent where nothing dropped,
 //                          yellow -> red up to uScale dropped
+//   TL_OVERLAY_WASTE       share of listed lights reaching no visible pixel: green 0% -> red 100%
 // Reads the tile headers (offset, count, dropped) every tiler writes.
 #include "gpu_shared.h"
 layout(std140, binding = 0) uniform FrameBlock { GpuFrame uFrame; };
@@ -27,7 +28,11 @@ void main() {
     uvec2 t = uvec2(gl_FragCoord.xy) / S;
     uvec4 h = tileHeaders[t.y * uFrame.viewport.w + t.x].data;
     vec4 c;
-#if TL_OVERLAY_SATURATION
+#if TL_OVERLAY_WASTE
+    // Bound here: waste.comp's output, uvec4(wasted, listed, per mille, -).
+    if (h.y == 0u) c = vec4(0.0);
+    else c = vec4(mix(vec3(0.1, 0.8, 0.2), vec3(0.9, 0.1, 0.1), float(h.z) / 1000.0), 1.0);
+#elif TL_OVERLAY_SATURATION
     if (h.z == 0u) c = vec4(0.0);
     else c = vec4(mix(vec3(1.0, 0.9, 0.1), vec3(0.9, 0.0, 0.0), clamp(float(h.z) / max(uScale, 1.0), 0.0, 1.0)), 1.0);
 #else

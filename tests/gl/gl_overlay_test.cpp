@@ -63,3 +63,17 @@ TEST(Overlay, CountOverlayChangesTheImageOnlyWhenOn) {
     EXPECT_EQ(test::diffImages(plain, plain2, 0).differing, 0);
     EXPECT_GT(test::diffImages(plain, over, 1).differing, 0);
 }
+
+TEST(Overlay, WasteDropsWithDepthBounds) {
+    Settings s = base();
+    s.renderer = "tiled-gpu";
+    s.overlay = "waste";
+    s.lights = 256;
+    FrameStats off = renderWith(s);
+    s.depthBounds = "bitmask";
+    FrameStats bits = renderWith(s);
+    ASSERT_FALSE(std::isnan(off.wasteShare));
+    EXPECT_GT(off.wasteShare, 0.0);
+    EXPECT_LE(off.wasteShare, 1.0);
+    EXPECT_LT(bits.wasteShare, off.wasteShare) << "2.5D culling must remove wasted entries";
+}
