@@ -79,14 +79,20 @@ const Series SERIES[] = {
     {"upload", &FrameStats::uploadMs, IM_COL32(255, 230, 80, 255)},
 };
 
-void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
-    ImVec2 size(ImGui::GetContentRegionAvail().x, 150);
+// tilingOnly: the CPU-vs-compute plot (cpu tiling, gpu tiling, upload) on its own scale.
+void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st, bool tilingOnly) {
+    auto shown = [&](const Series& se) {
+        bool tiling = se.m == &FrameStats::cpuTilingMs || se.m == &FrameStats::gpuTilingMs || se.m == &FrameStats::uploadMs;
+        return tilingOnly ? tiling : true;
+    };
+    ImGui::PushID(tilingOnly ? "tiling" : "frame");
+    ImVec2 size(ImGui::GetContentRegionAvail().x, tilingOnly ? 110 : 150);
     ImVec2 p0 = ImGui::GetCursorScreenPos();
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(20, 20, 24, 255));
     double ymax = 1.0;
     for (const FrameStats* s : recent)
-        for (const Series& se : SERIES) if (!std::isnan(s->*se.m)) ymax = std::max(ymax, s->*se.m);
+        for (const Series& se : SERIES) if (shown(se) && !std::isnan(s->*se.m)) ymax = std::max(ymax, s->*se.m);
     ymax = std::pow(2.0, std::ceil(std::log2(ymax)));
     float left = 44, bottom = 14;
     ImVec2 a(p0.x + left, p0.y + 4), b(p0.x + size.x - 4, p0.y + size.y - bottom);
@@ -101,6 +107,7 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
     size_t n = recent.size();
     if (n >= 2) {
         for (const Series& se : SERIES) {
+            if (!shown(se)) continue;
             for (size_t i = 1; i < n; ++i) {
                 double y0 = recent[i - 1]->*se.m, y1 = recent[i]->*se.m;
                 if (std::isnan(y0) || std::isnan(y1)) continue;
@@ -128,7 +135,7 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
         ImGui::BeginTooltip();
         ImGui::Text("frame %llu", (unsigned long long)recent[i]->frame);
         for (const Series& se : SERIES)
-            if (!std::isnan(recent[i]->*se.m)) ImGui::TextColored(ImColor(se.color), "%-10s %7.3f ms", se.name, recent[i]->*se.m);
+            if (shown(se) && !std::isnan(recent[i]->*se.m)) ImGui::TextColored(ImColor(se.color), "%-10s %7.3f ms", se.name, recent[i]->*se.m);
         ImGui::EndTooltip();
     }
     // Legend with mean and p95
@@ -139,7 +146,7 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
         ImGui::TableHeadersRow();
         for (const Series& se : SERIES) {
             double p95 = 0, mean = meanOf(recent, se.m, &p95);
-            if (std::isnan(mean)) continue;
+            if (std::isnan(mean) || !shown(se)) continue;
             ImGui::TableNextRow();
             ImGui::TableNextColumn(); ImGui::TextColored(ImColor(se.color), "%s", se.name);
             ImGui::TableNextColumn(); ImGui::Text("%.3f", mean);
@@ -147,9 +154,12 @@ void drawGraph(const std::vector<const FrameStats*>& recent, UiState& st) {
         }
         ImGui::EndTable();
     }
-    ImGui::SliderInt("frames shown", &st.graphFrames, 30, 2000);
-    ImGui::SameLine();
-    ImGui::Checkbox("pause", &st.pauseGraphs);
+    if (!tilingOnly) {
+        ImGui::SliderInt("frames shown", &st.graphFrames, 30, 2000);
+        ImGui::SameLine();
+        ImGui::Checkbox("pause", &st.pauseGraphs);
+    }
+    ImGui::PopID();
 }
 
 void drawHistogram(const TileSummary& t) {
@@ -232,7 +242,7 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
     }
     ImGui::Separator();
     for (const char* g : GROUPS) {
-        if (ImGui::CollapsingHeader(g, std::string(g) == "Renderer" || std::string(g) == "Lights" || std::string(g) == "Tiling"
+        if (ImGui::CollapsingHeader(g, std::string(g) == "Renderer" || std::string(g) == "Tiling"
                                            ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
             if (std::string(g) == "Tiling") {
                 for (int ts : {8, 16, 32, 64}) {
@@ -277,7 +287,14 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
             drawSettingsFields(s, g);
         }
     }
-    if (ImGui::CollapsingHeader("Graphs", ImGuiTreeNodeFlags_DefaultOpen)) drawGraph(recent, st);
+    if (ImGui::CollapsingHeader("Graphs", ImGuiTreeNodeFlags_DefaultOpen)) {
+        bool both = !recent.empty() && !std::isnan(recent.back()->cpuTilingMs) && !std::isnan(recent.back()->gpuTilingMs);
+        if (both || s.compareTilers || s.renderer == "tiled-auto") {
+            ImGui::TextUnformatted("tiling: CPU binning + upload vs compute culling (ms)");
+            drawGraph(recent, st, true);
+        }
+        drawGraph(recent, st, false);
+    }
     if (ImGui::CollapsingHeader("Tiles")) {
         ImGui::Checkbox("hover readout", &st.hoverTiles);
         ImGui::SameLine();

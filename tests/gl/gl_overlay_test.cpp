@@ -7,6 +7,8 @@
 #include "GlTestEnv.h"
 #include "TileGrid.h"
 
+#include <epoxy/gl.h>
+
 using namespace tl;
 
 namespace {
@@ -76,4 +78,35 @@ TEST(Overlay, WasteDropsWithDepthBounds) {
     EXPECT_GT(off.wasteShare, 0.0);
     EXPECT_LE(off.wasteShare, 1.0);
     EXPECT_LT(bits.wasteShare, off.wasteShare) << "2.5D culling must remove wasted entries";
+}
+
+// The heatmaps read the tile-header buffer; its counts and dropped numbers must be the
+// ones the tile dump writes (TileLists), for the CPU and the GPU tiler.
+TEST(Overlay, HeatmapNumbersEqualTheDump) {
+    for (const char* r : {"tiled-cpu", "tiled-gpu"}) {
+        test::glContext();
+        Settings s = base();
+        s.renderer = r;
+        s.lights = 512;
+        s.lightDistribution = "clusters";
+        s.tileDepth = 8;
+        s.overlay = "count";
+        Lab lab;
+        ASSERT_EQ(lab.apply(s), "");
+        lab.frame(0);
+        lab.finishTimings();
+        const binning::TileLists* L = lab.renderer().tileLists();
+        ASSERT_NE(L, nullptr);
+        GLuint hb = lab.renderer().tileHeaderBuffer();
+        ASSERT_NE(hb, 0u);
+        std::vector<glm::uvec4> h(L->count.size());
+        glGetNamedBufferSubData(hb, 0, GLsizeiptr(h.size() * 16), h.data());
+        uint64_t dropped = 0;
+        for (size_t t = 0; t < h.size(); ++t) {
+            EXPECT_EQ(h[t].y, L->count[t]) << r << " tile " << t;
+            EXPECT_EQ(h[t].z, L->dropped[t]) << r << " tile " << t;
+            dropped += h[t].z;
+        }
+        EXPECT_GT(dropped, 0u) << r << ": the case should saturate";
+    }
 }
