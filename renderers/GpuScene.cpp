@@ -59,6 +59,7 @@ GpuScene::GpuScene(const SceneData& s) : mData(&s) {
     GLint align = 256;
     glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &align);
     size_t stride = (sizeof(GpuDraw) + align - 1) / align * align;
+    mDrawStride = stride;
     std::vector<uint8_t> draws(std::max<size_t>(1, s.materials.size()) * stride);
     for (size_t m = 0; m < s.materials.size(); ++m) {
         const Material& mat = s.materials[m];
@@ -94,10 +95,7 @@ GpuScene::GpuScene(const SceneData& s) : mData(&s) {
 }
 
 void GpuScene::drawBatch(const Batch& b) const {
-    GLint align = 256;
-    glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &align);
-    size_t stride = (sizeof(GpuDraw) + align - 1) / align * align;
-    glBindBufferRange(GL_UNIFORM_BUFFER, TL_UBO_DRAW, mDraws.id(), GLintptr(b.material * stride), sizeof(GpuDraw));
+    glBindBufferRange(GL_UNIFORM_BUFFER, TL_UBO_DRAW, mDraws.id(), GLintptr(size_t(b.material) * mDrawStride), sizeof(GpuDraw));
     GLuint tex[2] = {mMaterialBase[b.material], mMaterialNormal[b.material]};
     glBindTextures(TL_TEX_BASE_COLOR, 2, tex);
     if (mMaterialCull[b.material]) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);

@@ -45,6 +45,7 @@ private:
     std::vector<GLuint> mMaterialBase, mMaterialNormal;
     std::vector<bool> mMaterialCull;
     uint64_t mBytes = 0;
+    size_t mDrawStride = 256;   // GpuDraw records padded to GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT
 };
 
 }  // namespace tl
