@@ -42,6 +42,7 @@ CliResult parseCommandLine(int argc, char** argv) {
     app.add_option("--screenshot-ui", r.run.screenshotUi, "Window only: PNG including the ImGui layer");
     app.add_option("--timings", r.run.timings, "Write one CSV row per frame");
     app.add_option("--dump-tiles", r.run.dumpTiles, "Write the tile lists of the last frame as JSON (tiled renderers)");
+    app.add_option("--dump-clusters", r.run.dumpClusters, "Write the cluster grid, slice depths and lists of the last frame as JSON (clustered)");
     app.add_option("--settings", r.run.settingsFile, "Read settings from a JSON preset first (flags override it)");
     app.add_option("--egl-platform", r.run.eglPlatform, "Headless: force EGL platform 'device' or 'surfaceless'")
         ->check(CLI::IsMember({"device", "surfaceless"}));

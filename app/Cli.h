@@ -13,6 +13,7 @@ struct RunOptions {
     std::string screenshotUi;   // windowed: PNG including the ImGui layer
     std::string timings;        // CSV, one row per frame
     std::string dumpTiles;      // JSON tile dump after the last frame
+    std::string dumpClusters;   // JSON cluster dump after the last frame (clustered)
     std::string settingsFile;   // preset read before the flags
     std::string eglPlatform;    // "", "device", "surfaceless"
     bool debugGl = false;       // debug context

@@ -11,6 +11,7 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include "ClusterBinner.h"
 #include "TileGrid.h"
 
 namespace tl {
@@ -137,6 +138,54 @@ std::string writeTileDump(const std::string& path, const TileDumpInfo& info, con
             db.push_back(b.x > b.y ? json(nullptr) : json({b.x, b.y}));
         j["depth_bounds"] = std::move(db);
     }
+    errno = 0;
+    std::ofstream out(path, std::ios::trunc);
+    if (!out) return sysErr(path);
+    out << j.dump();
+    out.flush();
+    if (!out) return sysErr(path);
+    return "";
+}
+
+std::string writeClusterDump(const std::string& path, const TileDumpInfo& info, const binning::ClusterLists& L) {
+    using nlohmann::json;
+    const binning::ClusterGrid& g = L.grid;
+    json j;
+    j["format"] = "tilelab-clusters/1";
+    j["renderer"] = info.renderer;
+    j["bounds"] = info.bounds;
+    j["overflow"] = toString(L.policy);
+    j["viewport"] = {g.tiles.width, g.tiles.height};
+    j["tile_size"] = g.tiles.tileSize;
+    j["tiles"] = {g.tiles.tilesX, g.tiles.tilesY};
+    j["slices"] = g.slices;
+    j["near"] = g.nearZ;
+    j["far"] = g.farZ;
+    j["slice_depths"] = g.boundary;
+    j["cluster_depth"] = L.depth;
+    j["view"] = std::vector<float>(info.view, info.view + 16);
+    j["proj"] = std::vector<float>(info.proj, info.proj + 16);
+    json lights = json::array();
+    for (size_t i = 0; i + 3 < info.lights.size(); i += 4)
+        lights.push_back({info.lights[i], info.lights[i + 1], info.lights[i + 2], info.lights[i + 3]});
+    j["lights"] = std::move(lights);
+    json occ = json::array(), clusters = json::array(), dropped = json::array();
+    for (uint32_t t = 0; t < g.tiles.tileCount(); ++t) {
+        json o = json::array(), ct = json::array(), dt = json::array();
+        for (uint32_t k = 0; k < g.slices; ++k) {
+            if (t < L.occupancy.size() && (L.occupancy[t] >> k) & 1u) o.push_back(k);
+            auto list = L.list(g.index(t, k));
+            ct.push_back(std::vector<uint32_t>(list.begin(), list.end()));
+            dt.push_back(L.dropped[g.index(t, k)]);
+        }
+        occ.push_back(std::move(o));
+        clusters.push_back(std::move(ct));
+        dropped.push_back(std::move(dt));
+    }
+    j["occupancy"] = std::move(occ);
+    j["clusters"] = std::move(clusters);
+    j["dropped"] = std::move(dropped);
+    j["visible_lights"] = L.visibleLights;
     errno = 0;
     std::ofstream out(path, std::ios::trunc);
     if (!out) return sysErr(path);

@@ -12,7 +12,7 @@
 
 namespace tl {
 
-namespace binning { struct TileLists; }
+namespace binning { struct TileLists; struct ClusterLists; }
 
 std::string writePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgbaTopRowFirst);
 // Reads a PNG into RGBA8 (tests, image comparisons).
@@ -38,5 +38,10 @@ struct TileDumpInfo {
     std::vector<glm::vec2> depthBounds;
 };
 std::string writeTileDump(const std::string& path, const TileDumpInfo& info, const binning::TileLists& lists);
+// --dump-clusters: {"format":"tilelab-clusters/1", renderer, bounds, overflow, viewport, tile_size,
+// tiles [TX,TY], slices, near, far, slice_depths [slices+1 view distances], cluster_depth, view,
+// proj, lights, occupancy [[slice ids with geometry] per tile], clusters: per tile, per slice
+// [ids] (cluster (t, k) = clusters[t][k]), dropped: per tile, per slice}.
+std::string writeClusterDump(const std::string& path, const TileDumpInfo& info, const binning::ClusterLists& lists);
 
 }  // namespace tl

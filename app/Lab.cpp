@@ -278,4 +278,19 @@ std::string Lab::writeTileDump(const std::string& path) const {
     return tl::writeTileDump(path, info, *lists);
 }
 
+std::string Lab::writeClusterDump(const std::string& path) const {
+    const binning::ClusterLists* lists = mRenderer ? mRenderer->clusterLists() : nullptr;
+    if (!lists) return "--dump-clusters: renderer '" + mSettings.renderer + "' builds no cluster lists (use --renderer clustered)";
+    TileDumpInfo info;
+    info.renderer = mSettings.renderer;
+    info.bounds = mSettings.bounds;
+    info.overflow = mSettings.overflow;
+    glm::mat4 v = viewMatrix(), p = projMatrix();
+    std::memcpy(info.view, &v[0][0], 64);
+    std::memcpy(info.proj, &p[0][0], 64);
+    info.lights.reserve(mLightsWorld.size() * 4);
+    for (const glm::vec4& l : mLightsWorld) for (int k = 0; k < 4; ++k) info.lights.push_back(l[k]);
+    return tl::writeClusterDump(path, info, *lists);
+}
+
 }  // namespace tl

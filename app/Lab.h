@@ -58,6 +58,7 @@ public:
     std::string reloadShaders(bool force);   // returns the current compile errors ("" = all good)
     std::string shaderErrors() const;
     std::string writeTileDump(const std::string& path) const;
+    std::string writeClusterDump(const std::string& path) const;
     uint64_t frameIndex() const { return mFrame; }
 
 private:

@@ -16,6 +16,8 @@ std::string writeOutputs(Lab& lab, const RunOptions& run) {
     }
     if (!run.dumpTiles.empty())
         if (std::string e = lab.writeTileDump(run.dumpTiles); !e.empty()) return e;
+    if (!run.dumpClusters.empty())
+        if (std::string e = lab.writeClusterDump(run.dumpClusters); !e.empty()) return e;
     if (!run.timings.empty())
         if (std::string e = writeCsv(run.timings, lab.history()); !e.empty()) return e;
     return "";

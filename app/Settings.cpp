@@ -16,7 +16,7 @@ std::vector<SettingsField> makeFields() {
         F("camera", camera, "Scene", "Camera bookmark of the scene (bench, overview, ...)", 0, 0, {}, false, true),
         F("fit_to", fitTo, "Scene", "glTF: scale the model so its largest extent is this many metres (0 = as authored)", 0, 10000),
         F("renderer", renderer, "Renderer", "Renderer", 0, 0,
-          {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "tiled-auto", "deferred", "tiled-deferred"}, false, true),
+          {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "tiled-auto", "deferred", "tiled-deferred", "clustered"}, false, true),
         F("compare_tilers", compareTilers, "Renderer", "tiled-cpu / tiled-gpu: also build the lists with the other tiler every frame (shadow run) so both are timed", 0, 1, {}, false, true),
         F("lights", lights, "Lights", "Number of point lights", 0, 1000000, {}, true, true),
         F("light_radius", lightRadius, "Lights", "Mean light radius in world units (0 = the scene's suggestion)", 0, 1000, {}, false, true),
@@ -39,6 +39,8 @@ std::vector<SettingsField> makeFields() {
         F("cpu_layout", cpuLayout, "Tiling", "Upload layout of CPU tile lists: the thesis's 3D texture, or compact SSBO lists", 0, 0,
           {"texture3d", "compact"}, false, true),
         F("tile_memory_budget_mb", tileMemoryBudgetMb, "Tiling", "Refuse tile lists larger than this (MiB): tiles x depth x 4 bytes", 1, 1 << 20),
+        F("cluster_slices", clusterSlices, "Clustered", "clustered: depth slices per screen tile, spaced exponentially from the near to the far plane", 1, 64, {}, false, true),
+        F("cluster_builder", clusterBuilder, "Clustered", "clustered: who assigns lights to clusters: compute shader, or the CPU core (reads the occupancy back: a stall)", 0, 0, {"gpu", "cpu"}, false, true),
         F("cpu_threads", cpuThreads, "Tiling", "Threads of the fast CPU tiler (0 = all cores)", 0, 256),
         F("width", width, "Quality", "Render width in pixels", 16, 16384, {}, false, true),
         F("height", height, "Quality", "Render height in pixels", 16, 16384, {}, false, true),
@@ -115,7 +117,8 @@ static std::string checkField(const Settings& s, const SettingsField& f) {
 }
 
 uint64_t tileListBytes(const Settings& s) {
-    if (s.overflow == "unbounded" || s.tileSize <= 0) return 0;
+    // Unbounded and clustered lists are packed: they grow with the references (bounded by the budget at run time).
+    if (s.overflow == "unbounded" || s.renderer == "clustered" || s.tileSize <= 0) return 0;
     uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) * uint64_t((s.height + s.tileSize - 1) / s.tileSize);
     return tiles * (uint64_t(s.tileDepth) + 1) * 4;
 }

@@ -39,6 +39,9 @@ struct Settings {
     std::string cpuLayout = "compact";
     int cpuThreads = 0;                      // 0 = all cores
     int tileMemoryBudgetMb = 2048;           // fixed-depth tile lists larger than this are refused
+    // Clustered
+    int clusterSlices = 24;                  // depth slices, exponential from near to far
+    std::string clusterBuilder = "gpu";      // gpu (compute) | cpu (binning::binClusters)
     // Quality
     int width = 1280;
     int height = 720;

@@ -20,7 +20,7 @@
 
 namespace tl {
 
-namespace binning { struct TileLists; }
+namespace binning { struct TileLists; struct ClusterLists; }
 
 struct PassTimers {
     gl::GpuTimer frame, depth, tiling, shading;
@@ -61,6 +61,8 @@ public:
     // Per-tile (zmin, zmax) view distances the last frame culled against (--depth-bounds);
     // empty when the renderer uses no depth bounds. zmin > zmax: a tile without geometry.
     virtual std::vector<glm::vec2> tileDepthBounds() const { return {}; }
+    // Cluster lists of the last frame, for --dump-clusters (the clustered renderer only).
+    virtual const binning::ClusterLists* clusterLists() const { return nullptr; }
 };
 
 std::vector<std::string> rendererNames();

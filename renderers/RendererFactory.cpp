@@ -1,5 +1,6 @@
 // RendererFactory: name -> renderer. The names here are the "renderer" choices of
 // Settings (app/Settings.cpp); tests check the two lists agree.
+#include "ClusteredRenderer.h"
 #include "DeferredRenderer.h"
 #include "ForwardRenderer.h"
 #include "TiledAutoRenderer.h"
@@ -10,7 +11,7 @@
 
 namespace tl {
 
-std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "tiled-auto", "deferred", "tiled-deferred"}; }
+std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "tiled-auto", "deferred", "tiled-deferred", "clustered"}; }
 
 std::unique_ptr<Renderer> makeRenderer(const std::string& name, bool compareTilers, std::string& error) {
     if (compareTilers && name == "tiled-cpu") return std::make_unique<TiledAutoRenderer>(TiledAutoRenderer::Policy::FixedCpu);
@@ -26,6 +27,7 @@ std::unique_ptr<Renderer> makeRenderer(const std::string& name, std::string& err
     if (name == "tiled-gpu-atomic") return std::make_unique<TiledGpuRenderer>(TiledGpuRenderer::Mode::Atomic);
     if (name == "deferred") return std::make_unique<DeferredRenderer>();
     if (name == "tiled-deferred") return std::make_unique<TiledDeferredRenderer>();
+    if (name == "clustered") return std::make_unique<ClusteredRenderer>();
     std::string all;
     for (const std::string& n : rendererNames()) all += (all.empty() ? "" : ", ") + n;
     error = "unknown renderer '" + name + "' (available: " + all + ")";

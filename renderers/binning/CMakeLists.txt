@@ -4,6 +4,7 @@ add_library(tilelab_binning STATIC
   TileGrid.cpp
   ScreenBounds.cpp
   CpuBinner.cpp
+  ClusterBinner.cpp
   SphereSoa.h
 )
 target_include_directories(tilelab_binning PUBLIC

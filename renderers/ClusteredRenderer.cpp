@@ -1,0 +1,345 @@
+// ClusteredRenderer: see the header. Frame:
+//   collect finished stats readbacks -> depth pre-pass -> occupancy (compute over the depth
+//   samples, + cluster_mark.frag over the transparent draws) -> light assignment (GPU: count,
+//   scan, fill | CPU: occupancy readback, binClusters, upload) -> per-tile summary -> clustered
+//   shading (opaque, transparent) -> copy summaries into the readback ring + fence.
+#include "ClusteredRenderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "gpu_shared.h"
+#include "../shaders/shared/cluster_shared.h"
+#include "light_bounds.h"
+#include "../shaders/tiled/tile_cull_shared.h"
+
+namespace tl {
+
+using namespace gpu;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr uint64_t INITIAL_CAPACITY = 1u << 20;   // index entries before the first readback
+
+void setUint(GLuint program, const char* name, uint32_t v) {
+    GLint loc = glGetUniformLocation(program, name);
+    if (loc >= 0) glProgramUniform1ui(program, loc, v);
+}
+
+size_t ensureBuffer(gl::Buffer& buf, size_t& have, size_t bytes, const std::string& name) {
+    bytes = std::max<size_t>(bytes, 16);
+    if (!buf || have < bytes) {
+        buf = gl::makeBuffer(name, bytes, nullptr, 0);
+        have = bytes;
+    }
+    return have;
+}
+
+void clearBuffer(GLuint buffer, size_t bytes) {
+    glClearNamedBufferSubData(buffer, GL_R32UI, 0, GLsizeiptr(bytes), GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
+}
+
+uint32_t divUp(uint32_t a, uint32_t b) { return (a + b - 1) / b; }
+
+}  // namespace
+
+ClusteredRenderer::ClusteredRenderer()
+    : mShade("clustered forward", {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "clustered/clustered_forward.frag"}}),
+      mOccSS("cluster occupancy", {{GL_COMPUTE_SHADER, "clustered/cluster_occupancy.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
+      mOccMS("cluster occupancy (MSAA)", {{GL_COMPUTE_SHADER, "clustered/cluster_occupancy.comp"}}, {{"TL_DEPTH_MSAA", "1"}}),
+      mMark("cluster occupancy of transparent surfaces",
+            {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "clustered/cluster_mark.frag"}}),
+      mCull("cluster light assignment (one workgroup per tile)", {{GL_COMPUTE_SHADER, "clustered/cluster_cull.comp"}}),
+      mScan("cluster list prefix sum", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
+      mSummaryProg("cluster per-tile summary", {{GL_COMPUTE_SHADER, "clustered/cluster_summary.comp"}}) {
+    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mCull, &mScan, &mSummaryProg}) p->build();
+    mStats = gl::makeBuffer("clustered: cull stats (visible, total refs)", 16, nullptr, 0);
+}
+
+ClusteredRenderer::~ClusteredRenderer() {
+    for (Readback& r : mRing)
+        if (r.fence) glDeleteSync(r.fence);
+}
+
+bool ClusteredRenderer::reloadShaders(bool force) {
+    bool r = mPasses.reload(force);
+    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mCull, &mScan, &mSummaryProg}) {
+        if (force) p->build();
+        else r |= p->reloadIfChanged();
+    }
+    return force || r;
+}
+
+std::string ClusteredRenderer::shaderErrors() const {
+    std::string e = mPasses.errors();
+    for (const gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mCull, &mScan, &mSummaryProg}) e += p->lastError();
+    return e;
+}
+
+void ClusteredRenderer::configure(FrameContext& ctx) {
+    const Settings& s = ctx.settings;
+    binning::TileGrid tiles = binning::TileGrid::make(uint32_t(ctx.targets.width()), uint32_t(ctx.targets.height()), uint32_t(s.tileSize));
+    glm::vec2 nf = tl_projNearFar(ctx.proj);
+    mGrid = binning::ClusterGrid::make(tiles, uint32_t(s.clusterSlices), nf.x, nf.y);
+    mBounds = uint32_t(binning::parseBoundsMethod(s.bounds).value_or(binning::BoundsMethod::Sphere));
+    mPolicy = binning::parseOverflowPolicy(s.overflow).value_or(binning::OverflowPolicy::Drop);
+    if (mPolicy == binning::OverflowPolicy::Importance) {
+        if (!mWarnedImportance) {
+            std::fprintf(stderr, "tilelab: clustered: overflow=importance is not implemented for clusters; using drop\n");
+            mWarnedImportance = true;
+        }
+        mPolicy = binning::OverflowPolicy::Drop;
+    }
+    mDepth = uint32_t(std::max(1, s.tileDepth));
+    mCpu = s.clusterBuilder == "cpu";
+    mBudgetEntries = uint64_t(s.tileMemoryBudgetMb) * (1u << 20) / 4;
+    const uint32_t t = tiles.tileCount(), c = mGrid.clusterCount();
+    ensureBuffer(mSlices, mSliceBytes, (TL_MAX_CLUSTER_SLICES + 1) * 4, "clustered: slice boundaries");
+    glNamedBufferSubData(mSlices.id(), 0, GLsizeiptr(mGrid.boundary.size() * 4), mGrid.boundary.data());
+    ensureBuffer(mOccupancy, mOccBytes, size_t(t) * 8, "clustered: occupancy (slice bits per tile)");
+    ensureBuffer(mHeaders, mHeaderBytes, size_t(c) * sizeof(GpuTileHeader), "clustered: cluster headers");
+    ensureBuffer(mCounts, mCountBytes, size_t(c) * 4, "clustered: cluster counts");
+    ensureBuffer(mSummary, mSummaryBytes, size_t(t) * 16, "clustered: per-tile summary");
+    uint64_t want = std::max<uint64_t>({INITIAL_CAPACITY, mIndexBytes / 4, uint64_t(mWantCapacity) + mWantCapacity / 4});
+    want = std::min<uint64_t>({want, mBudgetEntries, 0xffffffffu / 4});
+    ensureBuffer(mIndices, mIndexBytes, size_t(want) * 4, "clustered: cluster light indices");
+    mCapacity = uint32_t(std::min<uint64_t>(mIndexBytes / 4, mBudgetEntries));
+}
+
+void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass) const {
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, mStats.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, mCounts.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SLICES, mSlices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_OCCUPANCY, mOccupancy.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SUMMARY, mSummary.id());
+    setUint(program, "uBounds", mBounds);
+    setUint(program, "uDepth", mDepth);
+    setUint(program, "uPass", pass);
+    setUint(program, "uCapacity", mCapacity);
+    setUint(program, "uSlices", mGrid.slices);
+    setUint(program, "uScanTiles", mGrid.clusterCount());
+    setUint(program, "uScanLimit", mPolicy == binning::OverflowPolicy::Drop ? mDepth : 0u);
+    glUseProgram(program);
+}
+
+void ClusteredRenderer::occupancy(FrameContext& ctx) {
+    gl::DebugGroup g("cluster occupancy");
+    const gl::Program& p = ctx.targets.samples() > 1 ? mOccMS : mOccSS;
+    if (!p.valid()) {
+        // No program: every cluster counts as occupied (correct, just slower).
+        const uint32_t all[2] = {0xffffffffu, 0xffffffffu};
+        glClearNamedBufferSubData(mOccupancy.id(), GL_RG32UI, 0, GLsizeiptr(mGrid.tiles.tileCount()) * 8, GL_RG_INTEGER,
+                                  GL_UNSIGNED_INT, all);
+        return;
+    }
+    glBindTextureUnit(TL_TEX_DEPTH, ctx.targets.hdrDepth());
+    bindCompute(p.id(), TL_PASS_COUNT);
+    glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
+    glBindTextureUnit(TL_TEX_DEPTH, 0);
+    if (ctx.settings.transparency && ctx.scene.hasTransparent() && mMark.valid()) {
+        gl::DebugGroup m("mark transparent surfaces' clusters");
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
+        glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+        setUint(mMark.id(), "uSlices", mGrid.slices);
+        mMark.use();
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_FALSE);
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        ctx.scene.draw(DrawClass::Transparent, ctx.eye);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        glDepthMask(GL_TRUE);
+    }
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+}
+
+void ClusteredRenderer::assignGpu(FrameContext& ctx) {
+    gl::DebugGroup g("cluster light assignment (GPU: count, scan, fill)");
+    if (!mCull.valid() || !mScan.valid()) {
+        clearBuffer(mHeaders.id(), size_t(mGrid.clusterCount()) * sizeof(GpuTileHeader));
+        return;
+    }
+    (void)ctx;
+    {
+        gl::DebugGroup c("cull: cluster count");
+        bindCompute(mCull.id(), TL_PASS_COUNT);
+        glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
+    }
+    {
+        gl::DebugGroup c("prefix sum over clusters");
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        bindCompute(mScan.id(), TL_PASS_COUNT);
+        glDispatchCompute(1, 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    }
+    {
+        gl::DebugGroup c("cull: cluster fill");
+        bindCompute(mCull.id(), TL_PASS_FILL);
+        glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
+    }
+}
+
+void ClusteredRenderer::assignCpu(FrameContext& ctx) {
+    gl::DebugGroup g("cluster light assignment (CPU)");
+    const uint32_t tiles = mGrid.tiles.tileCount(), clusters = mGrid.clusterCount();
+    // The CPU needs this frame's occupancy: a synchronous readback (waits for the pre-pass).
+    mOccHost.resize(tiles);
+    glGetNamedBufferSubData(mOccupancy.id(), 0, GLsizeiptr(tiles) * 8, mOccHost.data());
+    auto t0 = Clock::now();
+    binning::ClusterOptions o;
+    o.bounds = binning::BoundsMethod(mBounds);
+    o.overflow = mPolicy;
+    o.depth = mDepth;
+    binning::binClusters(ctx.lightsWorld, ctx.view, ctx.proj, mGrid, mOccHost, o, mLists);
+    ctx.stats.cpuTilingMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    auto u0 = Clock::now();
+    // Clamp to the memory budget exactly as the GPU scan does: keep what fits, count the rest.
+    mHeaderData.resize(clusters);
+    for (uint32_t c = 0; c < clusters; ++c) {
+        uint32_t off = mLists.offset[c], n = mLists.count[c];
+        uint32_t fits = off >= mBudgetEntries ? 0 : uint32_t(std::min<uint64_t>(n, mBudgetEntries - off));
+        mHeaderData[c].data = glm::uvec4(uint32_t(std::min<uint64_t>(off, mBudgetEntries)), fits, mLists.dropped[c] + n - fits, 0);
+    }
+    size_t entries = std::min<size_t>(mLists.indices.size(), size_t(mBudgetEntries));
+    ensureBuffer(mIndices, mIndexBytes, entries * 4, "clustered: cluster light indices");
+    glInvalidateBufferData(mHeaders.id());
+    glNamedBufferSubData(mHeaders.id(), 0, GLsizeiptr(clusters) * 16, mHeaderData.data());
+    if (entries) {
+        glInvalidateBufferData(mIndices.id());
+        glNamedBufferSubData(mIndices.id(), 0, GLsizeiptr(entries * 4), mLists.indices.data());
+    }
+    ctx.stats.uploadMs = std::chrono::duration<double, std::milli>(Clock::now() - u0).count();
+    ctx.stats.uploadBytes = double(clusters * 16 + entries * 4);
+    ctx.stats.visibleLights = mLists.visibleLights;
+    ctx.stats.maxTileLights = mLists.maxCount();
+    ctx.stats.meanTileLights = mLists.meanCount();
+    ctx.stats.saturatedTiles = mLists.saturatedClusters();
+    ctx.stats.droppedRefs = double(mLists.droppedRefs() + (mLists.totalRefs() - std::min<uint64_t>(mLists.totalRefs(), entries)));
+    mListsValid = true;
+}
+
+void ClusteredRenderer::summarize() {
+    gl::DebugGroup g("per-tile cluster summary");
+    if (!mSummaryProg.valid()) return;
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    bindCompute(mSummaryProg.id(), TL_PASS_COUNT);
+    glDispatchCompute(divUp(mGrid.tiles.tileCount(), 64), 1, 1);
+}
+
+void ClusteredRenderer::queueReadback() {
+    Readback& r = mRing[mRingNext];
+    mRingNext = (mRingNext + 1) % READBACK_RING;
+    if (r.fence) { glDeleteSync(r.fence); r.fence = nullptr; }
+    const uint32_t tiles = mGrid.tiles.tileCount();
+    const size_t bytes = 16 + size_t(tiles) * 16;
+    if (!r.buffer || r.bytes < bytes) {
+        r.buffer = gl::makeBuffer("clustered: stats readback slot", bytes, nullptr, GL_CLIENT_STORAGE_BIT);
+        r.bytes = bytes;
+    }
+    glCopyNamedBufferSubData(mStats.id(), r.buffer.id(), 0, 0, 16);
+    glCopyNamedBufferSubData(mSummary.id(), r.buffer.id(), 0, 16, GLsizeiptr(tiles) * 16);
+    r.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    static const char fenceName[] = "clustered: stats readback fence";
+    glObjectPtrLabel(r.fence, GLsizei(sizeof(fenceName) - 1), fenceName);
+    r.tiles = tiles;
+    r.depth = mDepth;
+    r.unbounded = mPolicy == binning::OverflowPolicy::Unbounded;
+}
+
+void ClusteredRenderer::collectReadback(FrameContext& ctx) {
+    for (int k = 0; k < READBACK_RING; ++k) {
+        Readback& r = mRing[(mRingNext + k) % READBACK_RING];
+        if (!r.fence) continue;
+        GLenum st = glClientWaitSync(r.fence, GL_SYNC_FLUSH_COMMANDS_BIT, 0);
+        if (st != GL_ALREADY_SIGNALED && st != GL_CONDITION_SATISFIED) break;
+        glDeleteSync(r.fence);
+        r.fence = nullptr;
+        std::vector<glm::uvec4> data(1 + r.tiles);
+        glGetNamedBufferSubData(r.buffer.id(), 0, GLsizeiptr(data.size() * 16), data.data());
+        uint64_t dropped = 0, occupied = 0, saturated = 0;
+        uint32_t maxCount = 0;
+        for (uint32_t t = 0; t < r.tiles; ++t) {
+            maxCount = std::max(maxCount, data[1 + t].y);
+            dropped += data[1 + t].z;
+            occupied += data[1 + t].w;
+            saturated += data[1 + t].x;
+        }
+        ctx.stats.visibleLights = double(data[0].x);
+        ctx.stats.maxTileLights = double(maxCount);
+        ctx.stats.meanTileLights = occupied ? double(data[0].y) / double(occupied) : 0.0;
+        ctx.stats.droppedRefs = double(dropped);
+        ctx.stats.saturatedTiles = double(saturated);
+        mWantCapacity = std::max(mWantCapacity, data[0].y);
+    }
+}
+
+void ClusteredRenderer::render(FrameContext& ctx) {
+    gl::DebugGroup g("clustered");
+    mListsValid = false;
+    configure(ctx);
+    if (!mCpu) collectReadback(ctx);
+    beginScenePasses(ctx);
+    mPasses.depthPrepass(ctx);
+    glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
+    ctx.timers.tiling.begin(ctx.frameIndex);
+    clearBuffer(mStats.id(), 16);
+    occupancy(ctx);
+    if (mCpu) assignCpu(ctx);
+    else assignGpu(ctx);
+    summarize();
+    ctx.timers.tiling.end();
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes + mOccBytes + mCountBytes + mSummaryBytes + mSliceBytes);
+    // Shading: frame block, lights, the cluster lists and the slice table.
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
+    glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SLICES, mSlices.id());
+    setUint(mShade.id(), "uSlices", mGrid.slices);
+    mPasses.shade(ctx, mShade);
+    if (!mCpu) queueReadback();
+    mRendered = true;
+}
+
+const binning::ClusterLists* ClusteredRenderer::clusterLists() const {
+    if (!mRendered) return nullptr;
+    if (mListsValid) return &mLists;
+    const uint32_t tiles = mGrid.tiles.tileCount(), clusters = mGrid.clusterCount();
+    std::vector<glm::uvec4> headers(clusters);
+    std::vector<uint64_t> occ(tiles);
+    glm::uvec4 stats(0);
+    glGetNamedBufferSubData(mHeaders.id(), 0, GLsizeiptr(clusters) * 16, headers.data());
+    glGetNamedBufferSubData(mOccupancy.id(), 0, GLsizeiptr(tiles) * 8, occ.data());
+    glGetNamedBufferSubData(mStats.id(), 0, 16, &stats);
+    binning::ClusterLists& l = mLists;
+    l.grid = mGrid;
+    l.depth = mDepth;
+    l.policy = mPolicy;
+    l.occupancy = occ;
+    l.offset.resize(clusters);
+    l.count.resize(clusters);
+    l.dropped.resize(clusters);
+    size_t used = 0;
+    for (uint32_t c = 0; c < clusters; ++c) {
+        l.offset[c] = headers[c].x;
+        l.count[c] = headers[c].y;
+        l.dropped[c] = headers[c].z;
+        used = std::max<size_t>(used, size_t(headers[c].x) + headers[c].y);
+    }
+    used = std::min<size_t>(used, mIndexBytes / 4);
+    l.indices.assign(used, 0u);
+    if (used) glGetNamedBufferSubData(mIndices.id(), 0, GLsizeiptr(used * 4), l.indices.data());
+    l.visibleLights = stats.x;
+    mListsValid = true;
+    return &mLists;
+}
+
+}  // namespace tl

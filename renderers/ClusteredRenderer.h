@@ -1,0 +1,89 @@
+// ClusteredRenderer (--renderer clustered): clustered forward shading (Olsson, Billeter & Assarsson
+// 2012) — the cure the thesis names for crowded tiles. Screen tiles (tile_size) x depth slices
+// (cluster_slices, exponential in view distance from near to far; shaders/shared/cluster_shared.h)
+// give 3D clusters; a fragment loops over its cluster's lights only, so a light in front of or
+// behind the geometry of a tile no longer costs that tile anything.
+//
+// Frame:
+//   depth pre-pass -> occupancy (cluster_occupancy.comp: per tile, the slices its depth samples
+//   fall in, 64-bit mask; cluster_mark.frag over the transparent draws adds the slices they reach)
+//   -> light assignment, only into occupied clusters, by one of (--cluster-builder):
+//        gpu  cluster_cull.comp count -> tile_scan.comp (limit D for drop) -> cluster_cull.comp
+//             fill: one workgroup per tile, lists in ascending light id, no global atomics
+//        cpu  the occupancy is read back (a stall: the CPU waits for the pre-pass), then
+//             binning::binClusters (GL-free, the reference the GPU is tested against), upload
+//   -> per-tile summary (cluster_summary.comp: max lights in a cluster, dropped) for the
+//   overlays and stats -> clustered_forward.frag (opaque, then transparent, same lists).
+//
+// Lists are packed (count, prefix sum, fill), so only stored references take memory; the index
+// list's capacity grows from the delayed readback of the total (never a stall), and a frame that
+// would exceed it keeps what fits and counts the rest as dropped (never out of bounds). Overflow:
+// drop (a cluster keeps its first tile_depth lights in ascending id, the rest counted as
+// dropped) and unbounded; importance is not implemented for clusters: it falls back to drop and
+// says so (stderr once, the UI's renderer notes).
+// Stats: max/mean lights per cluster (mean over occupied clusters), saturated clusters, dropped
+// refs; GPU builder: from a ring of delayed readbacks (a few frames late, as tiled-gpu).
+#pragma once
+#include <array>
+
+#include "ClusterBinner.h"
+#include "Renderer.h"
+#include "ScenePasses.h"
+
+namespace tl {
+
+class ClusteredRenderer final : public Renderer {
+public:
+    ClusteredRenderer();
+    ~ClusteredRenderer() override;
+    const char* name() const override { return "clustered"; }
+    void render(FrameContext& ctx) override;
+    bool reloadShaders(bool force) override;
+    std::string shaderErrors() const override;
+    // Per-tile summaries uvec4(saturated clusters, max cluster count, dropped, occupied slices): the count /
+    // saturation overlays read them like tile headers. No per-tile index list (waste overlay: n/a).
+    GLuint tileHeaderBuffer() const override { return mRendered ? mSummary.id() : 0; }
+    // The last frame's cluster lists (GPU builder: synchronous readback, waits for the GPU).
+    const binning::ClusterLists* clusterLists() const override;
+
+private:
+    struct Readback {
+        gl::Buffer buffer;
+        size_t bytes = 0;
+        GLsync fence = nullptr;
+        uint32_t tiles = 0, clusters = 0, depth = 0;
+        bool unbounded = false;
+    };
+    static constexpr int READBACK_RING = 4;
+
+    void configure(FrameContext& ctx);
+    void occupancy(FrameContext& ctx);
+    void assignGpu(FrameContext& ctx);
+    void assignCpu(FrameContext& ctx);
+    void summarize();
+    void bindCompute(GLuint program, uint32_t pass) const;
+    void queueReadback();
+    void collectReadback(FrameContext& ctx);
+
+    ScenePasses mPasses;
+    gl::Program mShade, mOccSS, mOccMS, mMark, mCull, mScan, mSummaryProg;
+    binning::ClusterGrid mGrid;
+    binning::OverflowPolicy mPolicy = binning::OverflowPolicy::Drop;
+    uint32_t mDepth = 1, mBounds = 0;
+    bool mCpu = false, mWarnedImportance = false, mRendered = false;
+    uint64_t mBudgetEntries = 0;
+    // GPU structures
+    gl::Buffer mSlices, mOccupancy, mHeaders, mIndices, mCounts, mStats, mSummary;
+    size_t mSliceBytes = 0, mOccBytes = 0, mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mSummaryBytes = 0;
+    uint32_t mCapacity = 0, mWantCapacity = 0;
+    std::array<Readback, READBACK_RING> mRing;
+    int mRingNext = 0;
+    // CPU builder
+    std::vector<uint64_t> mOccHost;
+    std::vector<gpu::GpuTileHeader> mHeaderData;
+    // clusterLists() cache (GPU) / the CPU builder's result
+    mutable binning::ClusterLists mLists;
+    mutable bool mListsValid = false;
+};
+
+}  // namespace tl

@@ -1,0 +1,36 @@
+// cluster_common.glsl: what the clustered passes share — the slice table, the slice of a view
+// distance (the same table comparisons as binning::ClusterGrid::sliceOf, so CPU and GPU agree
+// bit for bit), the view distance of a window depth, and the cluster index.
+#ifndef TL_CLUSTER_COMMON_GLSL
+#define TL_CLUSTER_COMMON_GLSL
+#include "frame.glsl"
+#include "cluster_shared.h"
+
+layout(location = 8) uniform uint uSlices;   // TL_LOC_SLICES
+
+layout(std430, binding = 9) readonly buffer ClusterSliceBlock { float sliceBoundary[]; };   // slices + 1
+
+uint clusterSliceOf(float d) {
+    if (!(d >= sliceBoundary[1])) return 0u;
+    float nearZ = sliceBoundary[0], farZ = sliceBoundary[uSlices];
+    float guess = floor(log(d / nearZ) / log(farZ / nearZ) * float(uSlices));
+    uint k = uint(clamp(guess, 0.0, float(uSlices - 1u)));
+    while (k + 1u < uSlices && d >= sliceBoundary[k + 1u]) ++k;
+    while (k > 0u && d < sliceBoundary[k]) --k;
+    return k;
+}
+
+// View distance of a window depth (OpenGL NDC z in [-1, 1]): -z = P32 / (ndc + P22).
+float clusterViewDistance(float depth) {
+    float ndc = depth * 2.0 - 1.0;
+    return uFrame.proj[3][2] / (ndc + uFrame.proj[2][2]);
+}
+
+uint clusterIndex(uint tile, uint slice) { return tile * uSlices + slice; }
+
+void setSliceBit(inout uvec2 m, uint k) {
+    if (k < 32u) m.x |= 1u << k;
+    else m.y |= 1u << (k - 32u);
+}
+
+#endif
