@@ -2,6 +2,7 @@
 add_executable(binning_tests
   test_light_bounds.cpp
   test_cpu_binner.cpp
+  test_cluster_binner.cpp
 )
 target_link_libraries(binning_tests PRIVATE tilelab_binning GTest::gtest_main)
 gtest_discover_tests(binning_tests DISCOVERY_TIMEOUT 60)
