@@ -30,6 +30,7 @@ static std::string checkRunOptions(const RunOptions& run) {
     if (!run.sweep.empty() && run.out.empty()) return "--sweep needs --out FILE.csv";
     if (!run.out.empty() && run.sweep.empty() && !run.autotune) return "--out needs --sweep or --autotune";
     if (run.autotuneRenderers && !run.autotune) return "--autotune-renderers needs --autotune";
+    if ((!run.sweepAxes.empty() || !run.sweepFrames.empty()) && run.sweep.empty()) return "--sweep-axis / --sweep-frames need --sweep";
     return "";
 }
 
@@ -48,6 +49,8 @@ CliResult parseCommandLine(int argc, char** argv) {
         ->check(CLI::IsMember({"device", "surfaceless"}));
     app.add_flag("--debug-gl", r.run.debugGl, "Request a debug GL context");
     app.add_option("--sweep", r.run.sweep, "Run the grid of a sweep file {base, axes, warmup_frames, frames, error} (headless)");
+    app.add_option("--sweep-axis", r.run.sweepAxes, "Sweep: KEY=V1,V2,... replaces the values of that axis of the file, or adds it as an axis (repeatable): e.g. a reduced grid");
+    app.add_option("--sweep-frames", r.run.sweepFrames, "Sweep: WARMUP,FRAMES replaces the file's warmup_frames and frames");
     app.add_option("--out", r.run.out, "Sweep/autotune: results CSV, written row by row (+ .json next to it)");
     app.add_flag("--autotune", r.run.autotune, "Search tile size x tile depth for the fastest configuration without dropped lights");
     app.add_flag("--autotune-renderers", r.run.autotuneRenderers, "Autotune: also search over every tiled renderer");

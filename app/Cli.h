@@ -2,6 +2,7 @@
 // tile_size) through the field table; the run options below are the only extra flags.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "Settings.h"
 
@@ -19,6 +20,8 @@ struct RunOptions {
     bool debugGl = false;       // debug context
     std::string sweep;          // sweep file (app/Sweep.h); implies headless
     std::string out;            // sweep / autotune results CSV (+ .json next to it)
+    std::vector<std::string> sweepAxes;   // --sweep-axis KEY=V1,V2: replaces that axis's values
+    std::string sweepFrames;    // --sweep-frames WARMUP,FRAMES: overrides the file's
     bool autotune = false;      // search tile size x depth for this scene (app/Autotune.h)
     bool autotuneRenderers = false;  // autotune: also search over every tiled renderer
 };

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -288,6 +289,43 @@ std::string parseSweep(const std::string& text, const std::string& name, const S
     return "";
 }
 
+std::string overrideAxis(SweepSpec& spec, const std::string& arg) {
+    const size_t eq = arg.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 >= arg.size()) return "--sweep-axis '" + arg + "': expected KEY=V1,V2,...";
+    const std::string key = arg.substr(0, eq);
+    SweepAxis* axis = nullptr;
+    for (SweepAxis& a : spec.axes) if (a.key == key) axis = &a;
+    if (!findField(key)) return "--sweep-axis: unknown settings key '" + key + "'";
+    if (!axis) {   // not an axis of the file: becomes one (the last, so it varies fastest)
+        spec.axes.push_back(SweepAxis{key, {}});
+        axis = &spec.axes.back();
+    }
+    std::vector<nlohmann::json> values;
+    std::stringstream ss(arg.substr(eq + 1));
+    for (std::string v; std::getline(ss, v, ',');) {
+        Settings c = spec.base;
+        std::string e = setFromString(c, key, v);
+        if (e.empty()) e = validate(c);
+        if (!e.empty()) return "--sweep-axis " + key + ": " + e;
+        if (key == "scene")
+            if (std::string se = checkScene(c.scene); !se.empty()) return "--sweep-axis " + key + ": " + se;
+        values.push_back(toJson(c)[key]);
+    }
+    if (values.empty()) return "--sweep-axis " + key + ": no values";
+    axis->values = std::move(values);
+    return "";
+}
+
+std::string overrideFrames(SweepSpec& spec, const std::string& arg) {
+    int w = -1, f = -1;
+    char extra;
+    if (std::sscanf(arg.c_str(), "%d,%d%c", &w, &f, &extra) != 2 || w < 0 || f < 1 || w > 100000 || f > 100000)
+        return "--sweep-frames '" + arg + "': expected WARMUP,FRAMES (WARMUP >= 0, FRAMES >= 1)";
+    spec.warmupFrames = w;
+    spec.frames = f;
+    return "";
+}
+
 std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) return "sweep file '" + path + "' is a directory";
@@ -417,12 +455,32 @@ std::string buildId() { return TILELAB_BUILD_ID; }
 
 // ---------------------------------------------------------------- rows
 
+std::string measurementKey(const Settings& s) {
+    if (s.animate) return "";
+    Settings c = s;
+    const Settings d;
+    c.vsync = d.vsync;
+    c.frames = d.frames;
+    const bool noTiles = s.renderer == "forward" || s.renderer == "deferred";
+    for (const SettingsField& f : settingsFields()) {
+        const std::string key = f.key, g = f.group;
+        bool ignored = (noTiles && g == "Tiling") || (s.renderer != "clustered" && g == "Clustered") ||
+                       (s.renderer != "tiled-cpu" && s.renderer != "tiled-auto" && !s.compareTilers &&
+                        (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads")) ||
+                       (s.renderer == "clustered" && key == "depth_bounds");   // clusters are its depth bounds
+        if (ignored && key != "tile_memory_budget_mb") std::visit([&](auto m) { c.*m = d.*m; }, f.member);
+    }
+    return toJson(c).dump();
+}
+
+
 std::vector<std::string> sweepColumns(const SweepSpec& spec) {
     std::vector<std::string> c;
     for (const SweepAxis& a : spec.axes) c.push_back(a.key);
     for (const SettingsField& f : settingsFields())
         if (!isAxis(spec, f.key)) c.push_back(f.key);
     c.push_back("warmup_frames");
+    c.push_back("same_as_row");
     for (const TimingCol& t : TIMING_COLS) {
         c.push_back(std::string(t.name) + "_median");
         c.push_back(std::string(t.name) + "_p95");
@@ -453,6 +511,7 @@ SweepRow makeSweepRow(const SweepSpec& spec, const SweepPoint& p, const SweepMea
     for (const SettingsField& f : settingsFields())
         if (!isAxis(spec, f.key)) setting(f.key);
     number("warmup_frames", spec.warmupFrames);
+    number("same_as_row", m.sameAsRow >= 0 ? double(m.sameAsRow) : FrameStats::NA);
     for (size_t i = 0; i < std::size(TIMING_COLS); ++i) {
         number(std::string(TIMING_COLS[i].name) + "_median", i < m.median.size() ? m.median[i] : FrameStats::NA);
         number(std::string(TIMING_COLS[i].name) + "_p95", i < m.p95.size() ? m.p95[i] : FrameStats::NA);
@@ -571,12 +630,21 @@ int runGrid(const SweepSpec& spec, const std::vector<SweepPoint>& points, const 
         try {
             Lab lab;
             ForwardCache cache;
+            std::map<std::string, size_t> measured;   // measurementKey -> row
             for (size_t i = 0; i < points.size(); ++i) {
                 const SweepPoint& p = points[i];
                 progress.show(i, pointLabel(spec, p));
                 SweepMeasurement m;
                 bool shaderError = false;
-                std::string e = measureConfig(lab, p.settings, spec.warmupFrames, spec.frames, spec.error, cache, m, shaderError);
+                std::string e;
+                const std::string key = measurementKey(p.settings);
+                if (auto it = measured.find(key); !key.empty() && it != measured.end()) {
+                    m = result.measurements[it->second];
+                    m.sameAsRow = long(it->second);
+                } else {
+                    e = measureConfig(lab, p.settings, spec.warmupFrames, spec.frames, spec.error, cache, m, shaderError);
+                    if (e.empty() && !key.empty()) measured.emplace(key, result.measurements.size());
+                }
                 if (!e.empty()) {
                     progress.clear();
                     std::fprintf(stderr, "tilelab: configuration %zu of %zu (%s): %s\n", i + 1, points.size(),
@@ -636,6 +704,16 @@ int runSweep(const CliResult& cli) {
         std::fprintf(stderr, "tilelab: %s\n", e.c_str());
         return 2;
     }
+    for (const std::string& a : cli.run.sweepAxes)
+        if (std::string e = overrideAxis(spec, a); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            return 2;
+        }
+    if (!cli.run.sweepFrames.empty())
+        if (std::string e = overrideFrames(spec, cli.run.sweepFrames); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            return 2;
+        }
     std::vector<SweepPoint> points;
     if (std::string e = expandGrid(spec, points); !e.empty()) {
         std::fprintf(stderr, "tilelab: sweep file '%s': %s\n", cli.run.sweep.c_str(), e.c_str());

@@ -44,6 +44,11 @@ struct SweepSpec {
     nlohmann::ordered_json source;       // the file as read (goes into results.json)
 };
 
+// --sweep-axis KEY=V1,V2,...: replaces the values of an axis of the file, or adds KEY as a new
+// (last) axis (each value checked as on the command line). --sweep-frames WARMUP,FRAMES. Returns "" or an error naming the option.
+std::string overrideAxis(SweepSpec& spec, const std::string& arg);
+std::string overrideFrames(SweepSpec& spec, const std::string& arg);
+
 // One configuration of the grid.
 struct SweepPoint {
     std::vector<std::string> axisValues;  // one per axis, as the settings print them
@@ -86,7 +91,15 @@ struct SweepMeasurement {
     FrameStats last;                   // the last measured frame (saturation stats)
     bool hasError = false;
     ImageDiff error;
+    // >= 0: this row was not measured again: it differs from that earlier row (0-based) only in
+    // settings its renderer ignores (measurementKey), and reuses its numbers. -1: measured.
+    long sameAsRow = -1;
 };
+// The settings that change what a renderer does: the point with settings irrelevant to its
+// renderer reset to defaults (forward / deferred ignore tiling; only tiled-cpu reads cpu_*;
+// only clustered reads cluster_*). Rows with equal keys measure the same thing. "" = never equal
+// (animated lights).
+std::string measurementKey(const Settings& s);
 // The per-pass timings that get a median and a p95, in column order.
 const std::vector<std::string>& timingColumns();
 SweepMeasurement summarizeFrames(const std::vector<FrameRecord>& history, size_t begin, size_t end);

@@ -1,26 +1,44 @@
 #!/usr/bin/env bash
-# The GPU measurements of docs/RESULTS.md, in stages that each fit one device call.
-# Usage (repository root on the GPU machine, gpurun/ = tilelab-headless + tilelab-soak + the
-# libraries bundle-libs collected + sponza/): scripts/gpu-session.sh STAGE OUT_DIR
-#   1: Sponza, every renderer, 256/1024/4096 lights (gpu-bench.sh) + tile-size sweep + 10k-frame soak
-#   2: assets/sweeps/gpu-tiling.json (tilers x 16..1M lights x depth bounds, atrium + landscape)
-#   3: assets/sweeps/gpu-renderers.json (MSAA, transparency) + assets/sweeps/scale.json
+# The GPU measurements of docs/RESULTS.md, in stages that each fit one device call (600 s).
+# Usage (repository root on the GPU machine, gpurun/ = tilelab-headless + tilelab-soak +
+# bench_binning + the libraries bundle-libs collected + sponza/): scripts/gpu-session.sh STAGE OUT_DIR
+#   A: CPU binning benchmark on the machine's cores, assets/sweeps/gpu-tiling.json (tilers x
+#      16..1M lights x depth bounds), gpu-clustered.json (atrium + Sponza), Sponza x every renderer
+#   B: gpu-renderers.json (MSAA, transparency), thesis-appendix2.json (full grid, landscape + Sponza),
+#      scale.json, gpu-tile-sizes.json, the 10,000-frame soak
+# Every step has its own time cap (SIGINT: a sweep keeps the rows done), so a slow step cannot
+# take the others' results with it.
 set -u
 STAGE="$1"; OUT="$2"; mkdir -p "$OUT"
 export LD_LIBRARY_PATH="$PWD/gpurun${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" TILELAB_SHADER_DIR="$PWD/shaders"
 BIN=gpurun/tilelab-headless
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$OUT/gpu.txt" 2>&1 || true
+SPONZA=gpurun/sponza/Sponza.gltf
+{ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader; nproc; lscpu | grep -i "model name"; } > "$OUT/gpu.txt" 2>&1
+sweep() {   # sweep CAP_S NAME FILE [extra args]
+  local cap="$1" name="$2" file="$3"; shift 3
+  local t0=$SECONDS
+  timeout -s INT "$cap" $BIN --headless --sweep "$file" --out "$OUT/$name.csv" "$@" 2>>"$OUT/stderr.txt"
+  echo "$name: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
+}
 case "$STAGE" in
-  1)
-    RENDERERS="forward tiled-cpu tiled-gpu tiled-gpu-atomic deferred tiled-deferred" LIGHTS="256 1024 4096" SCENES=sponza \
-      scripts/gpu-bench.sh gpurun "$OUT/sponza" gpurun/sponza/Sponza.gltf 30
-    $BIN --headless --sweep assets/sweeps/gpu-tile-sizes.json --out "$OUT/tile-sizes.csv" 2>>"$OUT/stderr.txt"
-    timeout 200 gpurun/tilelab-soak 10000 7 > "$OUT/soak.txt" 2>&1; echo "rc=$?" >> "$OUT/soak.txt"
+  A)
+    timeout 70 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real' \
+      --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+      --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
+    echo "bench_binning: rc=$?" >> "$OUT/log.txt"
+    sweep 230 tiling assets/sweeps/gpu-tiling.json
+    sweep 90 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
+    t0=$SECONDS
+    RENDERERS="forward tiled-cpu tiled-gpu tiled-gpu-atomic deferred tiled-deferred clustered" LIGHTS="256 1024 4096" \
+      SCENES=sponza LAYOUTS=compact timeout 150 scripts/gpu-bench.sh gpurun "$OUT/sponza" $SPONZA 20
+    echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
     ;;
-  2) $BIN --headless --sweep assets/sweeps/gpu-tiling.json --out "$OUT/tiling.csv" 2>>"$OUT/stderr.txt" ;;
-  3)
-    $BIN --headless --sweep assets/sweeps/gpu-renderers.json --out "$OUT/renderers.csv" 2>>"$OUT/stderr.txt"
-    $BIN --headless --sweep assets/sweeps/scale.json --out "$OUT/scale.csv" 2>>"$OUT/stderr.txt"
+  B)
+    sweep 170 renderers assets/sweeps/gpu-renderers.json
+    sweep 250 thesis assets/sweeps/thesis-appendix2.json --sweep-axis scene=landscape,$SPONZA
+    sweep 80 scale assets/sweeps/scale.json
+    sweep 50 tile-sizes assets/sweeps/gpu-tile-sizes.json
+    timeout 120 gpurun/tilelab-soak 10000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"
     ;;
 esac
-echo "stage $STAGE done: $(ls "$OUT" | wc -l) files"
+echo "stage $STAGE done: $(ls "$OUT" | wc -l) files" >> "$OUT/log.txt"

@@ -26,7 +26,7 @@ from collections import OrderedDict
 
 # Columns that are measurements or identity, not settings (see app/Sweep.cpp, sweepColumns()).
 STAT_COLUMNS = {
-    "warmup_frames", "fps", "visible_lights", "max_tile_lights", "mean_tile_lights", "saturated_tiles",
+    "warmup_frames", "same_as_row", "fps", "visible_lights", "max_tile_lights", "mean_tile_lights", "saturated_tiles",
     "dropped_refs", "upload_bytes", "tile_memory_bytes", "error_mean", "error_max", "error_pixels",
     "gpu", "driver", "build",
 }

@@ -249,3 +249,26 @@ TEST(Autotune, PicksTheFastestWithoutDroppedLights) {
     EXPECT_EQ(timingColumns().back(), "cpu_frame_ms");
     EXPECT_DOUBLE_EQ(rankingMs(cpuOnly), 7.0);
 }
+
+TEST(Sweep, MeasurementKeyIgnoresOnlyWhatTheRendererIgnores) {
+    Settings a;
+    a.renderer = "forward";
+    Settings b = a;
+    b.tileSize = 64;
+    b.tileDepth = 16;
+    b.clusterSlices = 8;
+    EXPECT_EQ(measurementKey(a), measurementKey(b));   // forward has no tiles
+    b.lights = 17;
+    EXPECT_NE(measurementKey(a), measurementKey(b));
+    a.renderer = b.renderer = "tiled-gpu";
+    b.lights = a.lights;
+    EXPECT_NE(measurementKey(a), measurementKey(b));   // tiles matter to tiled-gpu...
+    b = a;
+    b.clusterSlices = 8;
+    b.cpuLayout = "texture3d";
+    EXPECT_EQ(measurementKey(a), measurementKey(b));   // ...clusters and the CPU layout do not
+    a.renderer = b.renderer = "clustered";
+    EXPECT_NE(measurementKey(a), measurementKey(b));
+    a.animate = true;
+    EXPECT_EQ(measurementKey(a), "");                  // animated: never reused
+}

@@ -124,4 +124,31 @@ if python3 "$SRC/scripts/report.py" "$OUT/results.csv" --out-dir "$OUT/report" >
 else
   bad "report.py failed"
 fi
+# 7. The thesis's grid (assets/sweeps/thesis-appendix2.json) end to end, reduced with --sweep-axis
+#    (landscape only, 2 light counts, one depth, 2 tile sizes, 240x136): every renderer of the file,
+#    one row per point; forward / deferred rows past the first reuse its numbers (same_as_row).
+if "$BIN" --headless --sweep assets/sweeps/thesis-appendix2.json --sweep-axis scene=landscape --sweep-axis lights=16,128 \
+     --sweep-axis tile_depth=16 --sweep-axis tile_size=32,64 --sweep-axis width=240 --sweep-axis height=136 \
+     --sweep-frames 1,2 --out "$OUT/thesis.csv" 2>"$OUT/thesis.err"; then
+  python3 - "$OUT/thesis.csv" <<'PY' && ok "thesis grid (reduced): 28 rows, reuse only where the renderer ignores tiles" || bad "thesis grid rows"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 7 * 2 * 2, len(rows)
+assert {r["renderer"] for r in rows} == {"forward", "deferred", "tiled-cpu", "tiled-gpu-atomic", "tiled-gpu", "tiled-deferred", "clustered"}
+for i, r in enumerate(rows):
+    reused = r["same_as_row"] != ""
+    assert reused == (r["renderer"] in ("forward", "deferred") and r["tile_size"] == "64"), (i, r["renderer"], r["same_as_row"])
+    if reused:
+        assert rows[int(r["same_as_row"])]["fps"] == r["fps"]
+    assert r["fps"] and r["bounds"] == "aabb-corners" and r["cpu_tiler"] == "thesis" and r["cpu_layout"] == "texture3d"
+PY
+else
+  bad "thesis grid (reduced) exited $?: $(cat "$OUT/thesis.err")"
+fi
+err=$("$BIN" --headless --sweep assets/sweeps/thesis-appendix2.json --sweep-axis tile_sizes=8 --out "$OUT/x.csv" 2>&1)
+[ $? = 2 ] && grep -q "unknown settings key 'tile_sizes'" <<<"$err" && ok "$err" || bad "bad --sweep-axis: $err"
+if [ ! -e ../shared/assets/sponza/Sponza.gltf ]; then   # the full file names the real Sponza
+  err=$("$BIN" --headless --sweep assets/sweeps/thesis-appendix2.json --out "$OUT/x.csv" 2>&1)
+  [ $? = 2 ] && grep -q "Sponza.gltf" <<<"$err" && ok "missing Sponza: $err" || bad "missing Sponza: $err"
+fi
 exit $fail
