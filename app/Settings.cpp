@@ -116,6 +116,24 @@ static std::string checkField(const Settings& s, const SettingsField& f) {
     }, f.member);
 }
 
+std::string rendererNote(const Settings& s) {
+    std::string n;
+    auto add = [&](const std::string& t) { n += (n.empty() ? "" : "\n") + t; };
+    if (s.renderer == "deferred" || s.renderer == "tiled-deferred") {
+        if (s.transparency) add("transparent surfaces cannot live in the G-buffer: drawn afterwards with forward shading over all lights (in shading time)");
+        if (s.msaa > 1) add("MSAA: per-sample shading on edge pixels only, per pixel elsewhere");
+    }
+    if (s.renderer == "clustered") {
+        add("clustered: 'per tile' stats are per cluster (mean over clusters holding geometry), saturated tiles = saturated clusters");
+        if (s.overflow == "importance") add("overflow importance is not implemented for clusters: using drop");
+        if (s.clusterBuilder == "cpu") add("CPU builder: reads the occupancy back each frame (the CPU waits for the depth pre-pass)");
+        if (s.depthBounds != "off") add("depth_bounds is ignored: the slices are the depth bounds");
+    }
+    if (s.renderer == "tiled-gpu-atomic" && s.overflow == "importance") add("overflow importance is not implemented by the atomic tiler: using drop");
+    if (s.renderer == "forward") add("forward: every fragment x every light, no tiles (the ground truth)");
+    return n;
+}
+
 uint64_t tileListBytes(const Settings& s) {
     // Unbounded and clustered lists are packed: they grow with the references (bounded by the budget at run time).
     if (s.overflow == "unbounded" || s.renderer == "clustered" || s.tileSize <= 0) return 0;

@@ -89,6 +89,9 @@ std::string setFromJson(Settings& s, const std::string& key, const nlohmann::jso
 std::string applyJson(Settings& s, const nlohmann::json& obj);
 nlohmann::json toJson(const Settings& s);
 std::string fieldValueString(const Settings& s, const SettingsField& f);
+// What the chosen renderer does differently from its name under these settings (fallbacks, costs
+// the user must know about), one line each; "" when nothing. Shown in the window's stats panel.
+std::string rendererNote(const Settings& s);
 
 }  // namespace tl
 

@@ -9,7 +9,7 @@
 namespace tl::ui {
 namespace {
 
-const char* GROUPS[] = {"Renderer", "Scene", "Lights", "Tiling", "Overlay", "Quality"};
+const char* GROUPS[] = {"Renderer", "Scene", "Lights", "Tiling", "Clustered", "Overlay", "Quality"};
 
 void tooltip(const char* text) {
     if (ImGui::IsItemHovered()) {
@@ -239,6 +239,11 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
         if (!std::isnan(l.saturatedTiles))
             ImGui::TextColored(l.droppedRefs > 0 ? ImVec4(1, 0.4f, 0.3f, 1) : ImVec4(0.6f, 0.9f, 0.6f, 1),
                                "saturated tiles %.0f   dropped light refs %.0f", l.saturatedTiles, l.droppedRefs);
+    }
+    if (std::string note = rendererNote(s); !note.empty()) {
+        ImGui::PushTextWrapPos(0.0f);
+        ImGui::TextColored(ImVec4(0.95f, 0.8f, 0.4f, 1), "%s", note.c_str());
+        ImGui::PopTextWrapPos();
     }
     ImGui::Separator();
     for (const char* g : GROUPS) {
