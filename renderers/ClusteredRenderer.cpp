@@ -51,10 +51,11 @@ ClusteredRenderer::ClusteredRenderer()
       mOccMS("cluster occupancy (MSAA)", {{GL_COMPUTE_SHADER, "clustered/cluster_occupancy.comp"}}, {{"TL_DEPTH_MSAA", "1"}}),
       mMark("cluster occupancy of transparent surfaces",
             {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "clustered/cluster_mark.frag"}}),
+      mLightsProg("cluster light records (tile rect + slice range per light)", {{GL_COMPUTE_SHADER, "clustered/cluster_lights.comp"}}),
       mCull("cluster light assignment (one workgroup per tile)", {{GL_COMPUTE_SHADER, "clustered/cluster_cull.comp"}}),
       mScan("cluster list prefix sum", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
       mSummaryProg("cluster per-tile summary", {{GL_COMPUTE_SHADER, "clustered/cluster_summary.comp"}}) {
-    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mCull, &mScan, &mSummaryProg}) p->build();
+    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) p->build();
     mStats = gl::makeBuffer("clustered: cull stats (visible, total refs)", 16, nullptr, 0);
 }
 
@@ -65,7 +66,7 @@ ClusteredRenderer::~ClusteredRenderer() {
 
 bool ClusteredRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mCull, &mScan, &mSummaryProg}) {
+    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) {
         if (force) p->build();
         else r |= p->reloadIfChanged();
     }
@@ -74,7 +75,7 @@ bool ClusteredRenderer::reloadShaders(bool force) {
 
 std::string ClusteredRenderer::shaderErrors() const {
     std::string e = mPasses.errors();
-    for (const gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mCull, &mScan, &mSummaryProg}) e += p->lastError();
+    for (const gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) e += p->lastError();
     return e;
 }
 
@@ -102,6 +103,7 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
     ensureBuffer(mHeaders, mHeaderBytes, size_t(c) * sizeof(GpuTileHeader), "clustered: cluster headers");
     ensureBuffer(mCounts, mCountBytes, size_t(c) * 4, "clustered: cluster counts");
     ensureBuffer(mSummary, mSummaryBytes, size_t(t) * 16, "clustered: per-tile summary");
+    if (!mCpu) ensureBuffer(mLightRecords, mRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, "clustered: light records");
     uint64_t want = std::max<uint64_t>({INITIAL_CAPACITY, mIndexBytes / 4, uint64_t(mWantCapacity) + mWantCapacity / 4});
     want = std::min<uint64_t>({want, mBudgetEntries, 0xffffffffu / 4});
     ensureBuffer(mIndices, mIndexBytes, size_t(want) * 4, "clustered: cluster light indices");
@@ -116,6 +118,7 @@ void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass) const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SLICES, mSlices.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_OCCUPANCY, mOccupancy.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SUMMARY, mSummary.id());
+    if (mLightRecords) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_LIGHTS, mLightRecords.id());
     setUint(program, "uBounds", mBounds);
     setUint(program, "uDepth", mDepth);
     setUint(program, "uPass", pass);
@@ -160,11 +163,16 @@ void ClusteredRenderer::occupancy(FrameContext& ctx) {
 
 void ClusteredRenderer::assignGpu(FrameContext& ctx) {
     gl::DebugGroup g("cluster light assignment (GPU: count, scan, fill)");
-    if (!mCull.valid() || !mScan.valid()) {
+    if (!mCull.valid() || !mScan.valid() || !mLightsProg.valid()) {
         clearBuffer(mHeaders.id(), size_t(mGrid.clusterCount()) * sizeof(GpuTileHeader));
         return;
     }
-    (void)ctx;
+    {
+        gl::DebugGroup c("light records (rect + slices)");
+        bindCompute(mLightsProg.id(), TL_PASS_COUNT);
+        glDispatchCompute(divUp(std::max<uint32_t>(ctx.lightCount, 1), 64), 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    }
     {
         gl::DebugGroup c("cull: cluster count");
         bindCompute(mCull.id(), TL_PASS_COUNT);
@@ -295,7 +303,7 @@ void ClusteredRenderer::render(FrameContext& ctx) {
     summarize();
     ctx.timers.tiling.end();
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-    ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes + mOccBytes + mCountBytes + mSummaryBytes + mSliceBytes);
+    ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes + mOccBytes + mCountBytes + mSummaryBytes + mSliceBytes + mRecordBytes);
     // Shading: frame block, lights, the cluster lists and the slice table.
     glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);

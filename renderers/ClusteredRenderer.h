@@ -8,7 +8,7 @@
 //   depth pre-pass -> occupancy (cluster_occupancy.comp: per tile, the slices its depth samples
 //   fall in, 64-bit mask; cluster_mark.frag over the transparent draws adds the slices they reach)
 //   -> light assignment, only into occupied clusters, by one of (--cluster-builder):
-//        gpu  cluster_cull.comp count -> tile_scan.comp (limit D for drop) -> cluster_cull.comp
+//        gpu  cluster_lights.comp (per light: tile rect + slice range, once) -> cluster_cull.comp count -> tile_scan.comp (limit D for drop) -> cluster_cull.comp
 //             fill: one workgroup per tile, lists in ascending light id, no global atomics
 //        cpu  the occupancy is read back (a stall: the CPU waits for the pre-pass), then
 //             binning::binClusters (GL-free, the reference the GPU is tested against), upload
@@ -66,15 +66,15 @@ private:
     void collectReadback(FrameContext& ctx);
 
     ScenePasses mPasses;
-    gl::Program mShade, mOccSS, mOccMS, mMark, mCull, mScan, mSummaryProg;
+    gl::Program mShade, mOccSS, mOccMS, mMark, mLightsProg, mCull, mScan, mSummaryProg;
     binning::ClusterGrid mGrid;
     binning::OverflowPolicy mPolicy = binning::OverflowPolicy::Drop;
     uint32_t mDepth = 1, mBounds = 0;
     bool mCpu = false, mWarnedImportance = false, mRendered = false;
     uint64_t mBudgetEntries = 0;
     // GPU structures
-    gl::Buffer mSlices, mOccupancy, mHeaders, mIndices, mCounts, mStats, mSummary;
-    size_t mSliceBytes = 0, mOccBytes = 0, mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mSummaryBytes = 0;
+    gl::Buffer mSlices, mOccupancy, mHeaders, mIndices, mCounts, mStats, mSummary, mLightRecords;
+    size_t mSliceBytes = 0, mOccBytes = 0, mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mSummaryBytes = 0, mRecordBytes = 0;
     uint32_t mCapacity = 0, mWantCapacity = 0;
     std::array<Readback, READBACK_RING> mRing;
     int mRingNext = 0;

@@ -1,9 +1,9 @@
 #version 450 core
 // cluster_cull.comp: the clustered renderer's GPU light assignment. One workgroup per screen
 // tile, TL_CULL_GROUP_SIZE threads; lights go by in batches staged in shared memory (as
-// tile_cull.comp). Each thread tests one light against the tile's rect (the same bounds maths as
-// every tiler, tile_cull_common.glsl), then takes the light's slice range [d - r, d + r] (padded)
-// and keeps only the slices of this tile that hold geometry (cluster_occupancy.comp). For each of
+// tile_cull.comp). Each thread reads one light's record from cluster_lights.comp (its tile rect by
+// the same bounds maths as every tiler, and its padded slice range), tests the rect against the
+// tile and keeps only the slices of this tile that hold geometry (cluster_occupancy.comp). For each of
 // those slices the light sets its bit in a shared per-slice hit mask (atomicOr: the result does
 // not depend on timing); the light's slot in slice k's list is then the number of hits of lower
 // lane in that mask plus the hits of earlier batches — so lists come out in ascending light id,
@@ -20,10 +20,11 @@ layout(std430, binding = 1) readonly buffer ClusterHeaderBlock { GpuTileHeader c
 layout(std430, binding = 2) writeonly buffer ClusterIndexBlock { uint clusterIndices[]; };
 layout(std430, binding = 5) writeonly buffer ClusterCountBlock { uint clusterCounts[]; };
 layout(std430, binding = 10) readonly buffer ClusterOccupancyBlock { uvec2 occupancy[]; };
+layout(std430, binding = 12) readonly buffer ClusterLightBlock { uvec4 lightRecords[]; };
 
 const uint N = TL_CULL_GROUP_SIZE;
 const uint W = N / 32u;   // words of a batch's hit mask
-shared vec4 sLights[N];
+shared uvec4 sLights[N];
 shared uint sHit[TL_MAX_CLUSTER_SLICES * W];   // slice k, word w: sHit[k * W + w]
 shared uint sBase[TL_MAX_CLUSTER_SLICES];
 shared uint sVisible;
@@ -45,21 +46,15 @@ void main() {
     uint word = lid >> 5u, below = (1u << (lid & 31u)) - 1u;
     for (uint b = 0u; b < lightCount; b += N) {
         uint id = b + lid;
-        if (id < lightCount) sLights[lid] = lights[id].posRadius;
+        if (id < lightCount) sLights[lid] = lightRecords[id];
         barrier();
         uvec2 mask = uvec2(0u);
         if (id < lightCount) {
-            vec4 L = sLights[lid];
-            bool visible;
-            vec4 rect;
-            vec3 c;
-            ivec4 r = lightTileRect(L, visible, rect, c);
-            if (visible && firstTile) atomicAdd(sVisible, 1u);
-            if (int(tile.x) >= r.x && int(tile.x) <= r.z && int(tile.y) >= r.y && int(tile.y) <= r.w) {
-                float d = -c.z;
-                float pad = TL_DEPTH_PAD * (abs(d) + L.w);
-                mask = tl_sliceRangeMask(clusterSliceOf(d - L.w - pad), clusterSliceOf(d + L.w + pad)) & occ;
-            }
+            uvec4 rec = sLights[lid];
+            if (rec.w != 0u && firstTile) atomicAdd(sVisible, 1u);
+            uvec2 lo = uvec2(rec.x & 0xffffu, rec.x >> 16u), hi = uvec2(rec.y & 0xffffu, rec.y >> 16u);
+            if (all(greaterThanEqual(tile, lo)) && all(lessThanEqual(tile, hi)) && lo.x <= hi.x)
+                mask = tl_sliceRangeMask(rec.z & 0xffu, rec.z >> 8u) & occ;
         }
         uvec2 m = mask;
         while (m != uvec2(0u)) {

@@ -22,6 +22,7 @@ TL_CONST uint TL_MAX_CLUSTER_SLICES = 64u;    // occupancy is one 64-bit mask (u
 TL_CONST uint TL_SSBO_CLUSTER_SLICES = 9u;    // float[slices + 1]: slice boundaries (view distance)
 TL_CONST uint TL_SSBO_CLUSTER_OCCUPANCY = 10u;// per tile: uvec2 bits of the slices holding geometry
 TL_CONST uint TL_SSBO_CLUSTER_SUMMARY = 11u;  // per tile: uvec4(0, max count, dropped sum, occupied slices)
+TL_CONST uint TL_SSBO_CLUSTER_LIGHTS = 12u;   // per light: uvec4 tile rect + slice range (cluster_lights.comp)
 TL_CONST int TL_LOC_SLICES = 8;               // uniform uint uSlices
 TL_CONST int TL_LOC_SCAN_LIMIT = 9;           // tile_scan.comp: per-entry limit (0 = none)
 TL_CONST uint TL_OCCUPANCY_GROUP_SIZE = 256u;
