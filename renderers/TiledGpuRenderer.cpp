@@ -62,6 +62,7 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
       mShade("tiled forward (GPU lists)",
              {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/tiled_forward.frag"}},
              {{"TL_TILE_LAYOUT_TEX3D", "0"}}),
+      mLightsProg("tile light records (rect, depth per light)", {{GL_COMPUTE_SHADER, "tiled/tile_lights.comp"}}),
       mCull(mode == Mode::Ordered ? "tile cull (ordered, one workgroup per tile)"
                                   : "tile cull (atomic, one thread per light)",
             {{GL_COMPUTE_SHADER, mode == Mode::Ordered ? "tiled/tile_cull.comp" : "tiled/tile_cull_atomic.comp"}}),
@@ -70,6 +71,7 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
       mDepthSS("tile depth bounds", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
       mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}) {
     mShade.build();
+    if (mMode == Mode::Ordered) mLightsProg.build();
     mCull.build();
     mScan.build();
     if (mMode == Mode::Atomic) mClamp.build();
@@ -97,9 +99,10 @@ TiledGpuRenderer::~TiledGpuRenderer() {
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    gl::Program* programs[] = {&mShade, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS};
+    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS};
     for (gl::Program* p : programs) {
         if (p == &mClamp && mMode != Mode::Atomic) continue;
+        if (p == &mLightsProg && mMode != Mode::Ordered) continue;
         if (force) p->build();
         else r |= p->reloadIfChanged();
     }
@@ -110,6 +113,7 @@ std::string TiledGpuRenderer::shaderErrors() const {
     std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError() +
                     mDepthSS.lastError() + mDepthMS.lastError();
     if (mMode == Mode::Atomic) e += mClamp.lastError();
+    else e += mLightsProg.lastError();
     return e;
 }
 
@@ -154,6 +158,8 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     const uint64_t guess = std::min<uint64_t>(uint64_t(tiles) * std::max<uint32_t>(ctx.lightCount, 1), INITIAL_CAPACITY_CAP);
     configureSet(mOpaque, tiles, guess, mUnbounded, cursors, n + ": tile");
     if (mTransparentLists) configureSet(mTransparent, tiles, guess, mUnbounded, cursors, n + ": transparent tile");
+    if (mMode == Mode::Ordered)
+        ensureBuffer(mLightRecords, mLightRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, (n + ": light records").c_str());
     if (mDepthMode != TL_DEPTHB_OFF) ensureBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
     if (mTwoLevel) {
         mCoarseX = divUp(mGrid.tilesX, TL_COARSE_FACTOR);
@@ -176,6 +182,7 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     if (set.cursors) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_CURSORS, set.cursors.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarse.headers.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarse.indices.id());
+    if (mLightRecords) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHT_RECORDS, mLightRecords.id());
     setUint(program, "uBounds", mBounds);
     setUint(program, "uDepth", mDepth);
     setUint(program, "uPass", pass);
@@ -255,7 +262,13 @@ void TiledGpuRenderer::cullOrderedSet(const ListSet& set, uint32_t depthMode, ui
     }
 }
 
-void TiledGpuRenderer::cullOrdered(FrameContext&) {
+void TiledGpuRenderer::cullOrdered(FrameContext& ctx) {
+    {
+        gl::DebugGroup g("light records (rect, depth per light)");
+        bindCullBuffers(mLightsProg.id(), TL_PASS_DROP, mOpaque, TL_DEPTHB_OFF, TL_LEVEL_ONE);
+        glDispatchCompute(divUp(std::max<uint32_t>(ctx.lightCount, 1), 64), 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    }
     const uint32_t level = mTwoLevel ? TL_LEVEL_FINE : TL_LEVEL_ONE;
     if (mTwoLevel) buildCoarse();
     {
@@ -308,7 +321,7 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
     ctx.timers.tiling.begin(ctx.frameIndex);
     for (ListSet* s : {&mOpaque, &mTransparent, &mCoarse}) clearBuffer(s->stats.id(), 16);
-    bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered || mClamp.valid());
+    bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered ? mLightsProg.valid() : mClamp.valid());
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
         if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx);

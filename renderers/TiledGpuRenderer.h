@@ -5,8 +5,9 @@
 // fragment shader is the same tiled_forward.frag; differs from tiled-cpu only in who
 // builds the lists, and the two modes differ in how:
 //
-//   tiled-gpu (Mode::Ordered, shaders/tiled/tile_cull.comp)
-//     one workgroup per tile, lights in batches staged through shared memory, a
+//   tiled-gpu (Mode::Ordered, shaders/tiled/tile_lights.comp + tile_cull.comp)
+//     a thread per light writes its record (tile rect, view distance, radius: the sphere
+//     projection once per light), then one workgroup per tile, lights in batches staged through shared memory, a
 //     shared-memory scan of the hit flags places hits: lists in ascending light id,
 //     no global atomics, identical run to run and equal (as sets) to the CPU binner's
 //     with refineRows off. drop / importance: one dispatch; unbounded: count, scan over tiles
@@ -129,7 +130,7 @@ private:
 
     Mode mMode;
     ScenePasses mPasses;
-    gl::Program mShade, mCull, mScan, mClamp, mDepthSS, mDepthMS;
+    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS;
     // Per-frame configuration (from Settings and the viewport).
     binning::TileGrid mGrid;
     uint32_t mBounds = 0;          // TL_BOUNDS_*
@@ -144,6 +145,8 @@ private:
     bool mWarnedImportance = false;
     // GPU lists and scratch.
     ListSet mOpaque, mTransparent, mCoarse;
+    gl::Buffer mLightRecords;      // ordered: per light uvec4(tile rect, view distance, radius)
+    size_t mLightRecordBytes = 0;
     gl::Buffer mTileDepth;         // per tile uvec4(zmin bits, zmax bits, mask, 0)
     size_t mTileDepthBytes = 0;
     std::array<Readback, READBACK_RING> mRing;

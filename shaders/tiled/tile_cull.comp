@@ -1,5 +1,6 @@
 #version 450 core
-// tile_cull.comp: the ordered GPU tiler (tiled-gpu). One workgroup per tile,
+// tile_cull.comp: the ordered GPU tiler (tiled-gpu). tile_lights.comp first turns each light into
+// a record (its tile rect by the shared bounds maths, view distance, radius); then one workgroup per tile,
 // TL_CULL_GROUP_SIZE threads. Lights go by in batches of TL_CULL_GROUP_SIZE: the batch is
 // staged in shared memory, each thread tests one light against this tile (same bounds as
 // the CPU), a shared-memory scan of the hit flags gives every hit its slot, and hits are
@@ -30,9 +31,11 @@ layout(std430, binding = 2) writeonly buffer TileIndexBlock { uint tileIndices[]
 layout(std430, binding = 5) writeonly buffer TileCountBlock { uint tileCounts[]; };
 layout(std430, binding = 7) readonly buffer CoarseHeaderBlock { GpuTileHeader coarseHeaders[]; };
 layout(std430, binding = 8) readonly buffer CoarseIndexBlock { uint coarseIndices[]; };
+layout(std430, binding = 12) readonly buffer LightRecordBlock { uvec4 lightRecords[]; };   // tile_lights.comp
 
 const uint N = TL_CULL_GROUP_SIZE;
-shared vec4 sLights[N];
+shared vec4 sLights[N];    // importance only: the light itself
+shared uvec4 sRec[N];      // its record: tile rect, view distance, radius
 shared uint sIds[N];
 shared uint sScan[N];
 shared uint sHist[256];
@@ -67,7 +70,8 @@ uint stage(uint k, uint srcCount) {
     if (k < srcCount) {
         uint id = sourceId(k);
         sIds[gl_LocalInvocationID.x] = id;
-        sLights[gl_LocalInvocationID.x] = lights[id].posRadius;
+        sRec[gl_LocalInvocationID.x] = lightRecords[id];
+        if (uPass == TL_PASS_IMPORTANCE) sLights[gl_LocalInvocationID.x] = lights[id].posRadius;
     }
     barrier();
     return k < srcCount ? sIds[gl_LocalInvocationID.x] : 0u;
@@ -76,15 +80,23 @@ uint stage(uint k, uint srcCount) {
 // Does the staged light touch the fine tiles range.xy..range.zw (one tile, or a coarse tile's)
 // and pass tile t's depth bounds? impBits: its importance for the tile (float bits,
 // order-preserving as it is >= 0).
+// The rect and depth come from the light's record (computed once per light by tile_lights.comp
+// with the same lightTileRect), so a test is a few integer compares.
 bool testStaged(uvec4 range, uint t, out bool visible, out uint impBits) {
-    vec4 L = sLights[gl_LocalInvocationID.x];
-    vec4 rect;
-    vec3 c;
-    ivec4 r = lightTileRect(L, visible, rect, c);
+    uvec4 rec = sRec[gl_LocalInvocationID.x];
+    visible = rec.x != TL_RECORD_CULLED;
+    ivec4 r = recordTileRect(rec);
     bool hit = int(range.z) >= r.x && int(range.x) <= r.z && int(range.w) >= r.y && int(range.y) <= r.w;
-    if (hit && uLevel != TL_LEVEL_COARSE) hit = depthBoundsPass(c, L.w, t);
+    if (hit && uLevel != TL_LEVEL_COARSE) hit = depthBoundsPassD(uintBitsToFloat(rec.z), uintBitsToFloat(rec.w), t);
     impBits = 0u;
-    if (hit && uPass == TL_PASS_IMPORTANCE) impBits = floatBitsToUint(tileImportance(rect, c, L.w, range.xy));
+    if (hit && uPass == TL_PASS_IMPORTANCE) {
+        vec4 L = sLights[gl_LocalInvocationID.x];
+        vec4 rect;
+        vec3 c;
+        bool v;
+        lightTileRect(L, v, rect, c);
+        impBits = floatBitsToUint(tileImportance(rect, c, L.w, range.xy));
+    }
     return hit;
 }
 

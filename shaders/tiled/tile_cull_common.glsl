@@ -70,12 +70,12 @@ uint cellSpanMask(uint c0, uint c1) {
 }
 
 // Does a light (view-space centre c, radius r) pass tile t's depth bounds under uDepthMode?
-bool depthBoundsPass(vec3 c, float r, uint t) {
+// d: the light's view distance (-c.z).
+bool depthBoundsPassD(float d, float r, uint t) {
     if (uDepthMode == TL_DEPTHB_OFF) return true;
     uvec4 b = tileDepth[t];
     float zmin = uintBitsToFloat(b.x), zmax = uintBitsToFloat(b.y);
     bool empty = zmin > zmax;
-    float d = -c.z;
     float pad = TL_DEPTH_PAD * (abs(d) + r);
     float lo = d - r - pad, hi = d + r + pad;
     if (uDepthMode == TL_DEPTHB_MAX_ONLY) return empty || lo <= zmax;   // transparent: [near, zmax]
@@ -86,6 +86,28 @@ bool depthBoundsPass(vec3 c, float r, uint t) {
     c0 = c0 > 0u ? c0 - 1u : 0u;
     c1 = min(c1 + 1u, 31u);
     return (b.z & cellSpanMask(c0, c1)) != 0u;
+}
+
+bool depthBoundsPass(vec3 c, float r, uint t) { return depthBoundsPassD(-c.z, r, t); }
+
+// ---- Light records (tile_lights.comp, once per light; the ordered tiler reads them) ---------------
+// uvec4(tx0 | ty0 << 16, tx1 | ty1 << 16, floatBits(view distance), floatBits(radius)); a light the
+// frustum culls has x = TL_RECORD_CULLED; a visible light on no tile an empty rect (tx0 > tx1).
+const uint TL_RECORD_CULLED = 0xffffffffu;
+
+uvec4 makeLightRecord(vec4 L) {
+    bool visible;
+    vec4 rect;
+    vec3 c;
+    ivec4 r = lightTileRect(L, visible, rect, c);
+    if (!visible) return uvec4(TL_RECORD_CULLED, 0u, 0u, 0u);
+    if (r.x > r.z || r.y > r.w) return uvec4(1u, 0u, floatBitsToUint(-c.z), floatBitsToUint(L.w));
+    return uvec4(uint(r.x) | (uint(r.y) << 16u), uint(r.z) | (uint(r.w) << 16u), floatBitsToUint(-c.z), floatBitsToUint(L.w));
+}
+
+ivec4 recordTileRect(uvec4 rec) {
+    if (rec.x == TL_RECORD_CULLED) return ivec4(1, 1, 0, 0);
+    return ivec4(rec.x & 0xffffu, rec.x >> 16u, rec.y & 0xffffu, rec.y >> 16u);
 }
 
 // Importance of a light for tile (tx, ty), as CpuBinner's tileImportance without row

@@ -13,6 +13,7 @@ TL_CONST uint TL_SSBO_TILE_COUNTS = 5u;    // per tile: raw count of lights touc
 TL_CONST uint TL_SSBO_TILE_CURSORS = 6u;   // per tile: fill cursor (atomic unbounded fill)
 TL_CONST uint TL_SSBO_COARSE_HEADERS = 7u; // two-level: per coarse tile (offset, count, dropped, -)
 TL_CONST uint TL_SSBO_COARSE_INDICES = 8u; // two-level: coarse tiles' light lists (ascending ids)
+TL_CONST uint TL_SSBO_LIGHT_RECORDS = 12u; // ordered tiler: per light uvec4 record (tile_lights.comp)
 // The per-tile depth bounds (gpu_shared.h's TL_SSBO_TILE_DEPTH, slot 3) hold
 // vec4(zmin, zmax, uintBitsToFloat(geometry mask), 0): view distances; zmin > zmax = no geometry.
 
