@@ -19,25 +19,12 @@ struct Frame {
 };
 
 Frame render(Settings s, bool room) {
-    test::glContext();
-    Lab lab;
-    EXPECT_EQ(lab.apply(s), "");
-    if (room) {
-        auto scene = test::makeTestRoom();
-        LightParams p;
-        p.count = uint32_t(s.lights);
-        p.radiusMin = 1.5f;
-        p.radiusMax = 3.5f;
-        p.distribution = parseLightDistribution(s.lightDistribution).value();
-        p.seed = 11;
-        auto lights = generateLights(*scene, p);
-        lab.useScene(std::move(scene));
-        lab.useLights(std::move(lights));
-    }
-    lab.frame(0);
+    test::TestLab t(s, room);
+    if (room)
+        t.lab.useLights(test::roomLights(uint32_t(s.lights), 11, 1.5f, 3.5f, parseLightDistribution(s.lightDistribution).value()));
     Frame f;
-    f.image = lab.targets().readLdr();
-    f.errors = lab.shaderErrors();
+    f.image = t.renderImage();
+    f.errors = t.lab.shaderErrors();
     return f;
 }
 

@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -30,85 +29,7 @@ using namespace tl;
 
 namespace {
 
-constexpr int W = 160, H = 96;
-
-Settings baseSettings(const std::string& renderer) {
-    Settings s;
-    s.scene = "atrium";
-    s.renderer = renderer;
-    s.width = W;
-    s.height = H;
-    s.lights = 1;
-    s.tileSize = 16;
-    s.tileDepth = 4096;
-    s.transparency = true;
-    return s;
-}
-
-struct RoomLab {
-    bool context = (test::glContext(), true);   // before Lab's constructor makes GL objects
-    Lab lab;
-    explicit RoomLab(const Settings& s) {
-        EXPECT_EQ(lab.apply(s), "");
-        lab.useScene(test::makeTestRoom());
-    }
-    void set(const Settings& s, std::vector<Light> lights, const Camera* cam) {
-        EXPECT_EQ(lab.apply(s), "");
-        lab.useLights(std::move(lights));
-        if (cam) {
-            lab.camera().position = cam->position;
-            lab.camera().yawDeg = cam->yawDeg;
-            lab.camera().pitchDeg = cam->pitchDeg;
-        }
-    }
-    binning::TileLists renderLists() {
-        lab.frame(0);
-        const binning::TileLists* l = lab.renderer().tileLists();
-        EXPECT_NE(l, nullptr);
-        return l ? *l : binning::TileLists{};
-    }
-    TiledGpuRenderer* gpu() { return dynamic_cast<TiledGpuRenderer*>(&lab.renderer()); }
-};
-
-std::vector<Light> roomLights(uint32_t count, uint32_t seed, float rMin, float rMax,
-                              LightDistribution d = LightDistribution::Uniform) {
-    auto scene = test::makeTestRoom();
-    LightParams p;
-    p.count = count;
-    p.radiusMin = rMin;
-    p.radiusMax = rMax;
-    p.distribution = d;
-    p.seed = seed;
-    return generateLights(*scene, p);
-}
-
-binning::TileLists cpuLists(Lab& lab, const Settings& s) {
-    binning::BinningOptions o;
-    o.bounds = binning::parseBoundsMethod(s.bounds).value();
-    o.overflow = binning::parseOverflowPolicy(s.overflow).value();
-    o.tileDepth = uint32_t(s.tileDepth);
-    o.refineRows = false;
-    o.variant = binning::CpuTilerVariant::Fast;
-    binning::CpuBinner b;
-    b.setOptions(o);
-    binning::TileLists out;
-    b.bin(lab.lightsWorld(), lab.viewMatrix(), lab.projMatrix(),
-          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out);
-    return out;
-}
-
-// Light `id`'s pixel rect edge (or frustum cull) within a hair of a tile boundary: the CPU and
-// GPU rect maths may then decide differently (see gl_tiled_gpu_test.cpp).
-bool nearTileEdge(Lab& lab, const Settings& s, uint32_t id) {
-    const glm::vec4 L = lab.lightsWorld()[id];
-    auto v = binning::ViewSetup::make(lab.viewMatrix(), lab.projMatrix(), glm::vec2(s.width, s.height));
-    const glm::vec4 r = binning::screenBounds(binning::parseBoundsMethod(s.bounds).value(), L, v);
-    const float S = float(s.tileSize), eps = 0.02f;
-    auto near = [&](float x) { return std::abs(x - std::round(x / S) * S) < eps || std::abs(x - float(s.width)) < eps ||
-                                      std::abs(x - float(s.height)) < eps; };
-    if (!binning::sphereInFrustum(L, v)) return true;
-    return near(r.x) || near(r.y) || near(r.z) || near(r.w);
-}
+TiledGpuRenderer* gpuOf(Lab& lab) { return dynamic_cast<TiledGpuRenderer*>(&lab.renderer()); }
 
 // Entries of `gpu` missing from `cpu` (per tile), ignoring lights near a tile edge; `removed`:
 // CPU entries the GPU does not have.
@@ -126,7 +47,7 @@ SubsetCheck checkSubset(const binning::TileLists& gpu, const binning::TileLists&
         EXPECT_TRUE(std::is_sorted(gl.begin(), gl.end()) || s.renderer != "tiled-gpu") << "tile " << t;
         c.cpuRefs += cl.size();
         for (uint32_t id : gs)
-            if (!cs.count(id) && !nearTileEdge(lab, s, id)) {
+            if (!cs.count(id) && !test::nearTileEdge(lab, s, id)) {
                 ++c.extra;
                 if (c.first.empty()) c.first = "tile " + std::to_string(t) + ": extra light " + std::to_string(id);
             }
@@ -135,33 +56,16 @@ SubsetCheck checkSubset(const binning::TileLists& gpu, const binning::TileLists&
     return c;
 }
 
-std::vector<Camera> cameras(uint32_t seed, int n) {
-    std::vector<Camera> out;
-    Camera bench;
-    bench.setBookmark(test::makeTestRoom()->bookmarks[0]);
-    out.push_back(bench);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> x(-8.5f, 8.5f), y(0.5f, 5.0f), yaw(-180.0f, 180.0f), pitch(-35.0f, 35.0f);
-    for (int i = 0; i < n; ++i) {
-        Camera c = bench;
-        c.position = {x(rng), y(rng), x(rng)};
-        c.yawDeg = yaw(rng);
-        c.pitchDeg = pitch(rng);
-        out.push_back(c);
-    }
-    return out;
-}
-
 }  // namespace
 
 TEST(DepthBounds, ListsAreSubsetsOfCpuAndRemoveSome) {
     const int errorsBefore = gl::debugErrorCount();
-    auto lights = roomLights(250, 17, 0.8f, 3.0f);
-    auto cams = cameras(17, 1);
+    auto lights = test::roomLights(250, 17, 0.8f, 3.0f);
+    auto cams = test::roomCameras(17, 1);
     for (const char* renderer : {"tiled-gpu", "tiled-gpu-atomic"}) {
-        Settings s = baseSettings(renderer);
+        Settings s = test::tilerSettings(renderer);
         s.lights = 250;
-        RoomLab room(s);
+        test::TestLab room(s, true);
         for (int msaa : {1, 4}) {
             for (size_t ci = 0; ci < cams.size(); ++ci) {
                 s.msaa = msaa;
@@ -169,7 +73,7 @@ TEST(DepthBounds, ListsAreSubsetsOfCpuAndRemoveSome) {
                 s.tileSize = ci == 0 ? 16 : 13;
                 s.depthBounds = "off";
                 room.set(s, lights, &cams[ci]);
-                binning::TileLists cpu = cpuLists(room.lab, s);
+                binning::TileLists cpu = test::cpuLists(room.lab, s);
                 ASSERT_EQ(cpu.droppedRefs(), 0u);
                 uint64_t removedMinmax = 0;
                 for (const char* mode : {"minmax", "bitmask"}) {
@@ -208,15 +112,15 @@ TEST(DepthBounds, ListsAreSubsetsOfCpuAndRemoveSome) {
 
 // Tiles looking past the room's walls have no geometry: an empty range, and no lights.
 TEST(DepthBounds, EmptyTilesAndDump) {
-    Settings s = baseSettings("tiled-gpu");
+    Settings s = test::tilerSettings("tiled-gpu");
     s.lights = 200;
     s.depthBounds = "minmax";
-    RoomLab room(s);
+    test::TestLab room(s, true);
     Camera outside;
     outside.setBookmark(test::makeTestRoom()->bookmarks[0]);
     outside.position = {0.0f, 14.0f, 26.0f};   // outside the room, looking at it: sky around
     outside.pitchDeg = -20.0f;
-    room.set(s, roomLights(200, 5, 1.0f, 3.0f), &outside);
+    room.set(s, test::roomLights(200, 5, 1.0f, 3.0f), &outside);
     binning::TileLists gpu = room.renderLists();
     auto bounds = room.lab.renderer().tileDepthBounds();
     ASSERT_EQ(bounds.size(), size_t(gpu.grid.tileCount()));
@@ -246,7 +150,7 @@ TEST(DepthBounds, EmptyTilesAndDump) {
     std::filesystem::remove(path);
     // Without depth bounds the key is absent.
     s.depthBounds = "off";
-    room.set(s, roomLights(200, 5, 1.0f, 3.0f), &outside);
+    room.set(s, test::roomLights(200, 5, 1.0f, 3.0f), &outside);
     room.renderLists();
     ASSERT_EQ(room.lab.writeTileDump(path), "");
     std::ifstream in2(path);
@@ -257,23 +161,22 @@ TEST(DepthBounds, EmptyTilesAndDump) {
 // The image equals forward within 1/255 with depth bounds (nothing drops), including the
 // blended banner (lists without the min bound), MSAA 1 and 4.
 TEST(DepthBounds, ImageMatchesForward) {
-    auto lights = roomLights(150, 7, 1.0f, 3.5f);
-    auto cams = cameras(7, 1);
+    auto lights = test::roomLights(150, 7, 1.0f, 3.5f);
+    auto cams = test::roomCameras(7, 1);
     for (int msaa : {1, 4}) {
         for (size_t ci = 0; ci < cams.size(); ++ci) {
-            Settings s = baseSettings("forward");
+            Settings s = test::tilerSettings("forward");
             s.msaa = msaa;
             s.lights = 150;
-            RoomLab ref(s);
+            test::TestLab ref(s, true);
             ref.set(s, lights, &cams[ci]);
-            ref.lab.frame(0);
-            const auto refImg = ref.lab.targets().readLdr();
+            const auto refImg = ref.renderImage();
             for (const char* r : {"tiled-gpu", "tiled-gpu-atomic"}) {
                 for (const char* mode : {"minmax", "bitmask"}) {
                     s.renderer = r;
                     s.depthBounds = mode;
                     s.tileSize = msaa > 1 ? 16 : 13;
-                    RoomLab room(s);
+                    test::TestLab room(s, true);
                     room.set(s, lights, &cams[ci]);
                     binning::TileLists l = room.renderLists();
                     EXPECT_EQ(l.droppedRefs(), 0u);
@@ -288,10 +191,10 @@ TEST(DepthBounds, ImageMatchesForward) {
 
 // Two levels against one level: identical lists (sets, order, offsets, dropped counts).
 TEST(TwoLevel, ListsIdenticalToOneLevel) {
-    Settings s = baseSettings("tiled-gpu");
+    Settings s = test::tilerSettings("tiled-gpu");
     s.lights = 20000;
-    auto lights = roomLights(20000, 23, 0.3f, 1.2f);
-    RoomLab room(s);
+    auto lights = test::roomLights(20000, 23, 0.3f, 1.2f);
+    test::TestLab room(s, true);
     struct Case { const char* overflow; int depth; int tile; const char* depthBounds; };
     const Case cases[] = {{"drop", 48, 8, "off"}, {"importance", 24, 16, "off"}, {"unbounded", 4096, 16, "bitmask"}};
     for (const Case& c : cases) {
@@ -303,13 +206,13 @@ TEST(TwoLevel, ListsIdenticalToOneLevel) {
         room.set(s, lights, nullptr);
         const std::string what = std::string(c.overflow) + " D=" + std::to_string(c.depth) + " S=" + std::to_string(c.tile) +
                                  " depth bounds " + c.depthBounds;
-        ASSERT_NE(room.gpu(), nullptr);
-        room.gpu()->setTwoLevelThreshold(0xffffffffu);
+        ASSERT_NE(gpuOf(room.lab), nullptr);
+        gpuOf(room.lab)->setTwoLevelThreshold(0xffffffffu);
         binning::TileLists one = room.renderLists();
-        EXPECT_FALSE(room.gpu()->usedTwoLevel());
-        room.gpu()->setTwoLevelThreshold(1000);
+        EXPECT_FALSE(gpuOf(room.lab)->usedTwoLevel());
+        gpuOf(room.lab)->setTwoLevelThreshold(1000);
         binning::TileLists two = room.renderLists();
-        EXPECT_TRUE(room.gpu()->usedTwoLevel());
+        EXPECT_TRUE(gpuOf(room.lab)->usedTwoLevel());
         ASSERT_GT(one.totalRefs(), 0u) << what;
         EXPECT_EQ(one.visibleLights, two.visibleLights) << what;
         EXPECT_EQ(one.offset, two.offset) << what;
@@ -319,8 +222,8 @@ TEST(TwoLevel, ListsIdenticalToOneLevel) {
         if (std::string(c.overflow) != "unbounded") {
             EXPECT_GT(one.droppedRefs(), 0u) << what << ": should overflow";
         }
-        EXPECT_EQ(room.gpu()->coarseOverflowTiles(), 0u) << what;
-        room.gpu()->setTwoLevelThreshold(TiledGpuRenderer::TWO_LEVEL_THRESHOLD);
+        EXPECT_EQ(gpuOf(room.lab)->coarseOverflowTiles(), 0u) << what;
+        gpuOf(room.lab)->setTwoLevelThreshold(TiledGpuRenderer::TWO_LEVEL_THRESHOLD);
         std::printf("[ 2-level  ] %s: %llu entries identical (%.2f s)\n", what.c_str(), (unsigned long long)one.totalRefs(),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
@@ -330,21 +233,21 @@ TEST(TwoLevel, ListsIdenticalToOneLevel) {
 // than the first frame's guess): the overflowing coarse tiles fall back to all lights, so
 // the lists stay identical; the capacity then grows from the delayed readback.
 TEST(TwoLevel, CoarseOverflowFallsBackToAllLights) {
-    Settings s = baseSettings("tiled-gpu");
+    Settings s = test::tilerSettings("tiled-gpu");
     s.width = 136;   // 17 x 9 tiles of 8: 3 x 2 coarse tiles
     s.height = 72;
     s.lights = 16000;
     s.overflow = "drop";
     s.tileDepth = 32;
     s.tileSize = 8;
-    RoomLab room(s);
-    room.set(s, roomLights(16000, 29, 8.0f, 14.0f), nullptr);
-    ASSERT_NE(room.gpu(), nullptr);
-    room.gpu()->setTwoLevelThreshold(0xffffffffu);
+    test::TestLab room(s, true);
+    room.set(s, test::roomLights(16000, 29, 8.0f, 14.0f), nullptr);
+    ASSERT_NE(gpuOf(room.lab), nullptr);
+    gpuOf(room.lab)->setTwoLevelThreshold(0xffffffffu);
     binning::TileLists one = room.renderLists();
-    room.gpu()->setTwoLevelThreshold(1000);
+    gpuOf(room.lab)->setTwoLevelThreshold(1000);
     binning::TileLists two = room.renderLists();
-    const uint32_t overflowed = room.gpu()->coarseOverflowTiles();
+    const uint32_t overflowed = gpuOf(room.lab)->coarseOverflowTiles();
     EXPECT_GT(overflowed, 0u) << "the first frame's coarse capacity guess should overflow here";
     EXPECT_EQ(one.count, two.count);
     EXPECT_EQ(one.dropped, two.dropped);
@@ -352,7 +255,7 @@ TEST(TwoLevel, CoarseOverflowFallsBackToAllLights) {
     bool grown = false;
     for (int f = 0; f < 3 && !grown; ++f) {
         two = room.renderLists();
-        grown = room.gpu()->coarseOverflowTiles() == 0;
+        grown = gpuOf(room.lab)->coarseOverflowTiles() == 0;
     }
     EXPECT_TRUE(grown) << "the coarse capacity should grow from the readback";
     EXPECT_TRUE(one.indices == two.indices);

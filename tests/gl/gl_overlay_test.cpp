@@ -13,13 +13,11 @@ using namespace tl;
 
 namespace {
 FrameStats renderWith(Settings s, std::vector<uint8_t>* img = nullptr) {
-    test::glContext();
-    Lab lab;
-    EXPECT_EQ(lab.apply(s), "");
-    lab.frame(0);
-    lab.finishTimings();
-    if (img) *img = lab.targets().readLdr();
-    return lab.history().back().stats;
+    test::TestLab t(s);
+    t.lab.frame(0);
+    t.lab.finishTimings();
+    if (img) *img = t.lab.targets().readLdr();
+    return t.lab.history().back().stats;
 }
 Settings base() {
     Settings s;

@@ -9,32 +9,28 @@
 using namespace tl;
 
 namespace {
+// The test room, 48 lights, rendered `frames` frames 1/60 s apart; rows: the frame records.
 std::vector<uint8_t> renderFrames(Settings s, int frames, std::vector<FrameRecord>* rows) {
-    Lab lab;
-    EXPECT_EQ(lab.apply(s), "");
-    lab.useScene(test::makeTestRoom());
-    LightParams p;
-    p.count = uint32_t(s.lights);
-    p.radiusMin = 1.5f;
-    p.radiusMax = 3.0f;
-    p.seed = 3;
-    SceneData room = *test::makeTestRoom();
-    lab.useLights(generateLights(room, p));
-    for (int i = 0; i < frames; ++i) lab.frame(1.0 / 60.0);
-    lab.finishTimings();
-    if (rows) *rows = lab.history();
-    return lab.targets().readLdr();
+    test::TestLab t(s, test::roomLights(uint32_t(s.lights), 3, 1.5f, 3.0f));
+    auto img = t.renderImage(frames, 1.0 / 60.0);
+    t.lab.finishTimings();
+    if (rows) *rows = t.lab.history();
+    return img;
 }
-}  // namespace
 
-TEST(TilerComparison, BothTilersTimedEveryFrameAndImageIsForward) {
-    test::glContext();
+Settings base() {
     Settings s;
     s.width = 128;
     s.height = 80;
     s.lights = 48;
     s.tileDepth = 1024;
     s.renderer = "forward";
+    return s;
+}
+}  // namespace
+
+TEST(TilerComparison, BothTilersTimedEveryFrameAndImageIsForward) {
+    Settings s = base();
     auto ref = renderFrames(s, 1, nullptr);
     for (const char* r : {"tiled-cpu", "tiled-gpu"}) {
         s.renderer = r;
@@ -53,13 +49,7 @@ TEST(TilerComparison, BothTilersTimedEveryFrameAndImageIsForward) {
 }
 
 TEST(TiledAuto, RendersTheForwardImageAndRecordsTheActiveTiler) {
-    test::glContext();
-    Settings s;
-    s.width = 128;
-    s.height = 80;
-    s.lights = 48;
-    s.tileDepth = 1024;
-    s.renderer = "forward";
+    Settings s = base();
     auto ref = renderFrames(s, 1, nullptr);
     s.renderer = "tiled-auto";
     std::vector<FrameRecord> rows;

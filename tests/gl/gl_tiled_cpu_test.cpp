@@ -18,37 +18,20 @@ struct Frame {
 // Renders the test room with lights generated for it (atrium lights are too slow at
 // MSAA 4 on llvmpipe; the real atrium runs in the single-sample cases).
 Frame render(Settings s, bool room) {
-    test::glContext();
-    Lab lab;
-    EXPECT_EQ(lab.apply(s), "");
-    if (room) {
-        auto scene = test::makeTestRoom();
-        LightParams p;
-        p.count = uint32_t(s.lights);
-        p.radiusMin = 1.5f;
-        p.radiusMax = 3.5f;
-        p.distribution = parseLightDistribution(s.lightDistribution).value();
-        p.seed = 7;
-        auto lights = generateLights(*scene, p);
-        lab.useScene(std::move(scene));
-        lab.useLights(std::move(lights));
-    }
-    lab.frame(0);
+    test::TestLab t(s, room);
+    if (room)
+        t.lab.useLights(test::roomLights(uint32_t(s.lights), 7, 1.5f, 3.5f, parseLightDistribution(s.lightDistribution).value()));
     Frame f;
-    f.image = lab.targets().readLdr();
-    if (const binning::TileLists* l = lab.renderer().tileLists()) f.lists = *l;
+    f.image = t.renderImage();
+    if (const binning::TileLists* l = t.lab.renderer().tileLists()) f.lists = *l;
     return f;
 }
 
 Settings base() {
-    Settings s;
-    s.scene = "atrium";
+    Settings s = test::tilerSettings("forward");
     s.width = 200;
     s.height = 120;
     s.lights = 96;
-    s.tileSize = 16;
-    s.tileDepth = 4096;
-    s.transparency = true;
     return s;
 }
 

@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <set>
 
 #include "CpuBinner.h"
@@ -25,86 +24,6 @@
 using namespace tl;
 
 namespace {
-
-constexpr int W = 160, H = 96;
-
-Settings baseSettings(const std::string& renderer) {
-    Settings s;
-    s.scene = "atrium";
-    s.renderer = renderer;
-    s.width = W;
-    s.height = H;
-    s.lights = 1;
-    s.tileSize = 16;
-    s.tileDepth = 4096;
-    s.transparency = true;
-    return s;
-}
-
-// A Lab showing the test room with the given lights and camera.
-struct RoomLab {
-    bool context = (test::glContext(), true);   // before Lab's constructor makes GL objects
-    Lab lab;
-    explicit RoomLab(const Settings& s) {
-        EXPECT_EQ(lab.apply(s), "");
-        lab.useScene(test::makeTestRoom());
-    }
-    void set(const Settings& s, std::vector<Light> lights, const Camera* cam) {
-        EXPECT_EQ(lab.apply(s), "");
-        lab.useLights(std::move(lights));
-        if (cam) {
-            lab.camera().position = cam->position;
-            lab.camera().yawDeg = cam->yawDeg;
-            lab.camera().pitchDeg = cam->pitchDeg;
-        }
-    }
-    binning::TileLists renderLists() {
-        lab.frame(0);
-        const binning::TileLists* l = lab.renderer().tileLists();
-        EXPECT_NE(l, nullptr);
-        return l ? *l : binning::TileLists{};
-    }
-};
-
-std::vector<Light> roomLights(uint32_t count, uint32_t seed, float rMin, float rMax,
-                              LightDistribution d = LightDistribution::Uniform) {
-    auto scene = test::makeTestRoom();
-    LightParams p;
-    p.count = count;
-    p.radiusMin = rMin;
-    p.radiusMax = rMax;
-    p.distribution = d;
-    p.seed = seed;
-    return generateLights(*scene, p);
-}
-
-binning::TileLists cpuLists(Lab& lab, const Settings& s) {
-    binning::BinningOptions o;
-    o.bounds = binning::parseBoundsMethod(s.bounds).value();
-    o.overflow = binning::parseOverflowPolicy(s.overflow).value();
-    o.tileDepth = uint32_t(s.tileDepth);
-    o.refineRows = false;                   // the GPU tilers test whole rects
-    o.variant = binning::CpuTilerVariant::Fast;
-    binning::CpuBinner b;
-    b.setOptions(o);
-    binning::TileLists out;
-    b.bin(lab.lightsWorld(), lab.viewMatrix(), lab.projMatrix(),
-          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out);
-    return out;
-}
-
-// True when light `id`'s pixel rect (or its frustum cull) is within a hair of deciding
-// differently for tile t: an edge within `eps` pixels of a tile boundary.
-bool nearTileEdge(Lab& lab, const Settings& s, uint32_t id) {
-    const glm::vec4 L = lab.lightsWorld()[id];
-    auto v = binning::ViewSetup::make(lab.viewMatrix(), lab.projMatrix(), glm::vec2(s.width, s.height));
-    const glm::vec4 r = binning::screenBounds(binning::parseBoundsMethod(s.bounds).value(), L, v);
-    const float S = float(s.tileSize), eps = 0.02f;
-    auto near = [&](float x) { return std::abs(x - std::round(x / S) * S) < eps || std::abs(x - float(s.width)) < eps ||
-                                      std::abs(x - float(s.height)) < eps; };
-    if (!binning::sphereInFrustum(L, v)) return true;   // cull boundary: the rect is empty anyway
-    return near(r.x) || near(r.y) || near(r.z) || near(r.w);
-}
 
 struct ListDiff {
     uint64_t refs = 0;        // CPU entries (kept + dropped)
@@ -133,13 +52,13 @@ ListDiff compareLists(const binning::TileLists& gpu, const binning::TileLists& c
             for (uint32_t id : g) {
                 if (c.count(id)) continue;
                 ++d.differing;
-                if (!nearTileEdge(lab, s, id)) ++d.notNearEdge;
+                if (!test::nearTileEdge(lab, s, id)) ++d.notNearEdge;
                 note("GPU has extra light " + std::to_string(id));
             }
             for (uint32_t id : c) {
                 if (g.count(id)) continue;
                 ++d.differing;
-                if (!nearTileEdge(lab, s, id)) ++d.notNearEdge;
+                if (!test::nearTileEdge(lab, s, id)) ++d.notNearEdge;
                 note("GPU misses light " + std::to_string(id));
             }
         } else if (gpu.count[t] != cpu.count[t]) {
@@ -160,25 +79,6 @@ void expectAgree(const ListDiff& d, const std::string& what) {
     EXPECT_EQ(d.notNearEdge, 0u) << what << ": differences for lights not near a tile edge; first: " << d.first;
 }
 
-// Cameras: the bench bookmark and random ones inside the room (some lights then hold the
-// camera or cross the near plane).
-std::vector<Camera> cameras(uint32_t seed, int n) {
-    std::vector<Camera> out;
-    Camera bench;
-    bench.setBookmark(test::makeTestRoom()->bookmarks[0]);
-    out.push_back(bench);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> x(-8.5f, 8.5f), y(0.5f, 5.0f), yaw(-180.0f, 180.0f), pitch(-35.0f, 35.0f);
-    for (int i = 0; i < n; ++i) {
-        Camera c = bench;
-        c.position = {x(rng), y(rng), x(rng)};
-        c.yawDeg = yaw(rng);
-        c.pitchDeg = pitch(rng);
-        out.push_back(c);
-    }
-    return out;
-}
-
 std::string describe(const Settings& s, int cam, uint32_t seed) {
     return "bounds=" + s.bounds + " overflow=" + s.overflow + " S=" + std::to_string(s.tileSize) +
            " D=" + std::to_string(s.tileDepth) + " lights=" + std::to_string(s.lights) + " seed=" + std::to_string(seed) +
@@ -190,16 +90,16 @@ std::string describe(const Settings& s, int cam, uint32_t seed) {
 // The ordered tiler against the CPU binner: sets and dropped counts, many configurations.
 TEST(TiledGpu, ListsMatchCpuAsSets) {
     const int errorsBefore = gl::debugErrorCount();   // process-wide: other tests provoke errors
-    Settings s = baseSettings("tiled-gpu");
-    RoomLab room(s);
+    Settings s = test::tilerSettings("tiled-gpu");
+    test::TestLab room(s, true);
     const int sizes[] = {8, 16, 13};
     const char* bounds[] = {"sphere", "aabb-corners", "naive-corners"};
     int cases = 0;
     uint64_t anyDropped = 0;
     for (uint32_t seed = 1; seed <= 3; ++seed) {
         const uint32_t count = 60 + 90 * seed;   // 150, 240, 330: more than one shared-memory batch
-        auto lights = roomLights(count, seed, 1.0f, 4.0f, seed == 2 ? LightDistribution::Clusters : LightDistribution::Uniform);
-        auto cams = cameras(seed, 2);
+        auto lights = test::roomLights(count, seed, 1.0f, 4.0f, seed == 2 ? LightDistribution::Clusters : LightDistribution::Uniform);
+        auto cams = test::roomCameras(seed, 2);
         for (size_t ci = 0; ci < cams.size(); ++ci) {
             for (int bi = 0; bi < 3; ++bi) {
                 s.bounds = bounds[bi];
@@ -211,7 +111,7 @@ TEST(TiledGpu, ListsMatchCpuAsSets) {
                 s.lights = int(count);
                 room.set(s, lights, &cams[ci]);
                 binning::TileLists gpu = room.renderLists();
-                binning::TileLists cpu = cpuLists(room.lab, s);
+                binning::TileLists cpu = test::cpuLists(room.lab, s);
                 ASSERT_GT(cpu.totalRefs(), 0u) << describe(s, int(ci), seed);
                 EXPECT_EQ(gpu.visibleLights, cpu.visibleLights) << describe(s, int(ci), seed);
                 EXPECT_EQ(gpu.policy, cpu.policy);
@@ -232,14 +132,14 @@ TEST(TiledGpu, ListsMatchCpuAsSets) {
 }
 
 TEST(TiledGpu, ListsIdenticalRunToRun) {
-    Settings s = baseSettings("tiled-gpu");
+    Settings s = test::tilerSettings("tiled-gpu");
     s.tileSize = 13;
     s.tileDepth = 6;
     s.lights = 300;
-    auto lights = roomLights(300, 11, 1.0f, 4.0f, LightDistribution::Clusters);
+    auto lights = test::roomLights(300, 11, 1.0f, 4.0f, LightDistribution::Clusters);
     for (const char* overflow : {"drop", "unbounded"}) {
         s.overflow = overflow;
-        RoomLab a(s), b(s);
+        test::TestLab a(s, true), b(s, true);
         a.set(s, lights, nullptr);
         b.set(s, lights, nullptr);
         binning::TileLists l1 = a.renderLists(), l2 = a.renderLists(), l3 = b.renderLists();
@@ -257,13 +157,13 @@ TEST(TiledGpu, ListsIdenticalRunToRun) {
 }
 
 TEST(TiledGpuAtomic, ListsMatchCpuAsSetsWhenNothingDrops) {
-    Settings s = baseSettings("tiled-gpu-atomic");
-    RoomLab room(s);
+    Settings s = test::tilerSettings("tiled-gpu-atomic");
+    test::TestLab room(s, true);
     const int sizes[] = {8, 16, 13};
     int i = 0;
     for (uint32_t seed = 4; seed <= 5; ++seed) {
-        auto lights = roomLights(200, seed, 1.0f, 4.0f);
-        auto cams = cameras(seed, 1);
+        auto lights = test::roomLights(200, seed, 1.0f, 4.0f);
+        auto cams = test::roomCameras(seed, 1);
         for (size_t ci = 0; ci < cams.size(); ++ci) {
             for (const char* overflow : {"drop", "unbounded"}) {
                 s.overflow = overflow;
@@ -273,7 +173,7 @@ TEST(TiledGpuAtomic, ListsMatchCpuAsSetsWhenNothingDrops) {
                 s.lights = 200;
                 room.set(s, lights, &cams[ci]);
                 binning::TileLists gpu = room.renderLists();
-                binning::TileLists cpu = cpuLists(room.lab, s);
+                binning::TileLists cpu = test::cpuLists(room.lab, s);
                 ASSERT_EQ(cpu.droppedRefs(), 0u);
                 EXPECT_EQ(gpu.droppedRefs(), 0u);
                 EXPECT_EQ(gpu.visibleLights, cpu.visibleLights);
@@ -285,14 +185,14 @@ TEST(TiledGpuAtomic, ListsMatchCpuAsSetsWhenNothingDrops) {
 
 // With drops the kept subset depends on thread timing; the counts must not.
 TEST(TiledGpuAtomic, DropCountsMatchCpu) {
-    Settings s = baseSettings("tiled-gpu-atomic");
+    Settings s = test::tilerSettings("tiled-gpu-atomic");
     s.tileSize = 16;
     s.tileDepth = 4;
     s.lights = 300;
-    RoomLab room(s);
-    room.set(s, roomLights(300, 9, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
+    test::TestLab room(s, true);
+    room.set(s, test::roomLights(300, 9, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
     binning::TileLists gpu = room.renderLists();
-    binning::TileLists cpu = cpuLists(room.lab, s);
+    binning::TileLists cpu = test::cpuLists(room.lab, s);
     ASSERT_GT(cpu.droppedRefs(), 0u);
     expectAgree(compareLists(gpu, cpu, room.lab, s, false), "atomic drop counts");
     for (uint32_t t = 0; t < gpu.count.size(); ++t) {
@@ -305,12 +205,10 @@ TEST(TiledGpuAtomic, DropCountsMatchCpu) {
 // Image equals forward within 1/255 when nothing drops: both GPU tilers, drop and unbounded,
 // MSAA 1 and 4 (with the blended banner).
 TEST(TiledGpu, ImageMatchesForwardWhenNothingDrops) {
-    auto lights = roomLights(120, 7, 1.5f, 3.5f);
+    auto lights = test::roomLights(120, 7, 1.5f, 3.5f);
     auto renderImage = [&](Settings s) {
-        RoomLab room(s);
-        room.set(s, lights, nullptr);
-        room.lab.frame(0);
-        auto img = room.lab.targets().readLdr();
+        test::TestLab room(s, lights);
+        auto img = room.renderImage();
         if (const binning::TileLists* l = room.lab.renderer().tileLists()) {
             EXPECT_EQ(l->droppedRefs(), 0u) << s.renderer;
             EXPECT_GT(l->totalRefs(), 0u) << s.renderer;
@@ -318,7 +216,7 @@ TEST(TiledGpu, ImageMatchesForwardWhenNothingDrops) {
         return img;
     };
     for (int msaa : {1, 4}) {
-        Settings s = baseSettings("forward");
+        Settings s = test::tilerSettings("forward");
         s.msaa = msaa;
         s.lights = 120;
         auto ref = renderImage(s);
@@ -338,14 +236,14 @@ TEST(TiledGpu, ImageMatchesForwardWhenNothingDrops) {
 
 // Importance on the ordered tiler: the CPU's selection (refineRows off), as sets.
 TEST(TiledGpu, ImportanceMatchesCpu) {
-    Settings s = baseSettings("tiled-gpu");
+    Settings s = test::tilerSettings("tiled-gpu");
     s.overflow = "importance";
     s.lights = 300;
-    RoomLab room(s);
+    test::TestLab room(s, true);
     const int sizes[] = {8, 16, 13};
     const char* bounds[] = {"sphere", "aabb-corners", "naive-corners"};
-    auto lights = roomLights(300, 3, 1.5f, 4.0f, LightDistribution::Clusters);
-    auto cams = cameras(21, 1);
+    auto lights = test::roomLights(300, 3, 1.5f, 4.0f, LightDistribution::Clusters);
+    auto cams = test::roomCameras(21, 1);
     for (size_t ci = 0; ci < cams.size(); ++ci) {
         for (int bi = 0; bi < 3; ++bi) {
             s.bounds = bounds[bi];
@@ -353,7 +251,7 @@ TEST(TiledGpu, ImportanceMatchesCpu) {
             s.tileDepth = 3 + int(bi) * 4;
             room.set(s, lights, &cams[ci]);
             binning::TileLists gpu = room.renderLists();
-            binning::TileLists cpu = cpuLists(room.lab, s);
+            binning::TileLists cpu = test::cpuLists(room.lab, s);
             EXPECT_EQ(gpu.policy, binning::OverflowPolicy::Importance);
             ASSERT_GT(cpu.droppedRefs(), 0u) << describe(s, int(ci), 3);
             ListDiff d = compareLists(gpu, cpu, room.lab, s);
@@ -370,28 +268,28 @@ TEST(TiledGpu, ImportanceMatchesCpu) {
 }
 
 TEST(TiledGpuAtomic, ImportanceFallsBackToDrop) {
-    Settings s = baseSettings("tiled-gpu-atomic");
+    Settings s = test::tilerSettings("tiled-gpu-atomic");
     s.overflow = "importance";
     s.tileDepth = 3;
     s.lights = 200;
-    RoomLab room(s);
-    room.set(s, roomLights(200, 3, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
+    test::TestLab room(s, true);
+    room.set(s, test::roomLights(200, 3, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
     binning::TileLists gpu = room.renderLists();
     EXPECT_EQ(gpu.policy, binning::OverflowPolicy::Drop) << "the fallback must show in the lists";
     Settings d = s;
     d.overflow = "drop";
-    binning::TileLists cpu = cpuLists(room.lab, d);
+    binning::TileLists cpu = test::cpuLists(room.lab, d);
     ASSERT_GT(cpu.droppedRefs(), 0u);
     expectAgree(compareLists(gpu, cpu, room.lab, d, false), "importance -> drop (counts)");
 }
 
 // Stats come from a delayed readback: NaN at first, then the lists' numbers (static scene).
 TEST(TiledGpu, StatsArriveDelayed) {
-    Settings s = baseSettings("tiled-gpu");
+    Settings s = test::tilerSettings("tiled-gpu");
     s.tileDepth = 4;
     s.lights = 200;
-    RoomLab room(s);
-    room.set(s, roomLights(200, 5, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
+    test::TestLab room(s, true);
+    room.set(s, test::roomLights(200, 5, 1.5f, 4.0f, LightDistribution::Clusters), nullptr);
     int got = -1;
     for (int f = 0; f < 12 && got < 0; ++f) {
         room.lab.frame(0);
