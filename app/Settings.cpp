@@ -1,5 +1,6 @@
 #include "Settings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -135,8 +136,13 @@ std::string rendererNote(const Settings& s) {
 }
 
 uint64_t tileListBytes(const Settings& s) {
-    // Unbounded and clustered lists are packed: they grow with the references (bounded by the budget at run time).
-    if (s.overflow == "unbounded" || s.renderer == "clustered" || s.tileSize <= 0) return 0;
+    if (s.tileSize <= 0) return 0;
+    if (s.renderer == "clustered") {   // packed lists (bounded by the budget at run time) + per-cluster headers and counts
+        uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) * uint64_t((s.height + s.tileSize - 1) / s.tileSize);
+        return tiles * uint64_t(std::max(s.clusterSlices, 1)) * 20 + tiles * 24;
+    }
+    // Unbounded lists are packed: they grow with the references (bounded by the budget at run time).
+    if (s.overflow == "unbounded") return 0;
     uint64_t tiles = uint64_t((s.width + s.tileSize - 1) / s.tileSize) * uint64_t((s.height + s.tileSize - 1) / s.tileSize);
     return tiles * (uint64_t(s.tileDepth) + 1) * 4;
 }
@@ -144,7 +150,11 @@ uint64_t tileListBytes(const Settings& s) {
 std::string validate(const Settings& s) {
     for (const SettingsField& f : settingsFields())
         if (std::string e = checkField(s, f); !e.empty()) return e;
-    if (uint64_t need = tileListBytes(s); need > uint64_t(s.tileMemoryBudgetMb) << 20) {
+    if (uint64_t need = tileListBytes(s); s.renderer == "clustered" && need > uint64_t(s.tileMemoryBudgetMb) << 20) {
+        return "cluster_slices: " + std::to_string(s.clusterSlices) + " slices x " + std::to_string(uint64_t((s.width + s.tileSize - 1) / s.tileSize) * uint64_t((s.height + s.tileSize - 1) / s.tileSize)) +
+               " tiles need " + std::to_string((need + (1 << 20) - 1) >> 20) + " MiB of cluster headers, over the budget of " +
+               std::to_string(s.tileMemoryBudgetMb) + " MiB (raise --tile-memory-budget-mb, use larger tiles or fewer slices)";
+    } else if (need > uint64_t(s.tileMemoryBudgetMb) << 20) {
         uint64_t tiles = need / ((uint64_t(s.tileDepth) + 1) * 4);
         return "tile_depth: " + std::to_string(s.tileDepth) + " lights per tile x " + std::to_string(tiles) + " tiles needs " +
                std::to_string((need + (1 << 20) - 1) >> 20) + " MiB of tile lists, over the budget of " +

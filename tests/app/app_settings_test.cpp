@@ -78,3 +78,15 @@ TEST(Settings, TileListsOverTheMemoryBudgetAreRefusedWithTheSize) {
     EXPECT_NE(applyJson(t, nlohmann::json{{"width", 16384}, {"height", 16384}, {"tile_size", 4}, {"tile_depth", 65535}}), "");
     EXPECT_TRUE(t == Settings{});
 }
+
+TEST(Settings, ClusterHeadersOverTheBudgetAreRefusedWithTheSize) {
+    Settings s;
+    s.renderer = "clustered";
+    s.width = s.height = 16384;
+    s.tileSize = 4;
+    s.clusterSlices = 64;
+    std::string e = validate(s);
+    EXPECT_NE(e.find("cluster_slices: 64 slices x 16777216 tiles need 20864 MiB"), std::string::npos) << e;
+    s.tileSize = 64;
+    EXPECT_EQ(validate(s), "");
+}
