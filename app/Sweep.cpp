@@ -219,7 +219,8 @@ std::string writeResultsJson(const std::string& path, const SweepSpec& spec, con
 
 // ---------------------------------------------------------------- parsing
 
-std::string parseSweep(const std::string& text, const std::string& name, const Settings& start, SweepSpec& out) {
+std::string parseSweep(const std::string& text, const std::string& name, const Settings& start, SweepSpec& out,
+                       bool checkScenes) {
     auto fail = [&](const std::string& m) { return "sweep file '" + name + "': " + m; };
     OJson j;
     try {
@@ -275,13 +276,13 @@ std::string parseSweep(const std::string& text, const std::string& name, const S
             std::string e = setFromJson(c, key, v);
             if (e.empty()) e = validate(c);
             if (!e.empty()) return fail(where + "[" + std::to_string(i) + "]: " + e);
-            if (key == "scene")
+            if (key == "scene" && checkScenes)
                 if (std::string se = checkScene(c.scene); !se.empty()) return fail(where + "[" + std::to_string(i) + "]: " + se);
             axis.values.push_back(std::move(v));
         }
         s.axes.push_back(std::move(axis));
     }
-    if (!isAxis(s, "scene"))
+    if (!isAxis(s, "scene") && checkScenes)
         if (std::string se = checkScene(s.base.scene); !se.empty()) return fail("base: " + se);
     if (uint64_t n = gridSize(s); n > kMaxGridPoints)
         return fail("the grid has " + std::to_string(n) + " configurations (at most " + std::to_string(kMaxGridPoints) + ")");
@@ -326,14 +327,27 @@ std::string overrideFrames(SweepSpec& spec, const std::string& arg) {
     return "";
 }
 
-std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out) {
+std::string checkSweepScenes(const SweepSpec& spec) {
+    for (const SweepAxis& a : spec.axes)
+        if (a.key == "scene") {
+            for (size_t i = 0; i < a.values.size(); ++i)
+                if (a.values[i].is_string())
+                    if (std::string e = checkScene(a.values[i].get<std::string>()); !e.empty())
+                        return "axes.scene[" + std::to_string(i) + "]: " + e;
+            return "";
+        }
+    if (std::string e = checkScene(spec.base.scene); !e.empty()) return "base: " + e;
+    return "";
+}
+
+std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out, bool checkScenes) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) return "sweep file '" + path + "' is a directory";
     std::ifstream in(path);
     if (!in) return "cannot open sweep file '" + path + "': " + std::strerror(errno ? errno : ENOENT);
     std::stringstream ss;
     ss << in.rdbuf();
-    return parseSweep(ss.str(), path, start, out);
+    return parseSweep(ss.str(), path, start, out, checkScenes);
 }
 
 uint64_t gridSize(const SweepSpec& spec) {
@@ -700,7 +714,8 @@ int runGrid(const SweepSpec& spec, const std::vector<SweepPoint>& points, const 
 
 int runSweep(const CliResult& cli) {
     SweepSpec spec;
-    if (std::string e = loadSweepFile(cli.run.sweep, cli.settings, spec); !e.empty()) {
+    // Scenes are checked after the --sweep-axis overrides (which may replace a missing one).
+    if (std::string e = loadSweepFile(cli.run.sweep, cli.settings, spec, false); !e.empty()) {
         std::fprintf(stderr, "tilelab: %s\n", e.c_str());
         return 2;
     }
@@ -714,6 +729,10 @@ int runSweep(const CliResult& cli) {
             std::fprintf(stderr, "tilelab: %s\n", e.c_str());
             return 2;
         }
+    if (std::string e = checkSweepScenes(spec); !e.empty()) {
+        std::fprintf(stderr, "tilelab: sweep file '%s': %s\n", cli.run.sweep.c_str(), e.c_str());
+        return 2;
+    }
     std::vector<SweepPoint> points;
     if (std::string e = expandGrid(spec, points); !e.empty()) {
         std::fprintf(stderr, "tilelab: sweep file '%s': %s\n", cli.run.sweep.c_str(), e.c_str());

@@ -59,8 +59,13 @@ struct SweepPoint {
 // what "base" is applied over. Checks: JSON syntax, top-level keys, base keys/values,
 // axes being non-empty arrays of valid values, frame counts, scene files existing.
 // Returns "" or a message naming the key and the value.
-std::string parseSweep(const std::string& text, const std::string& name, const Settings& start, SweepSpec& out);
-std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out);
+// checkScenes = false: scene files named by the axes / base are not checked for existence here
+// (the caller overrides axes first, then calls checkSweepScenes).
+std::string parseSweep(const std::string& text, const std::string& name, const Settings& start, SweepSpec& out,
+                       bool checkScenes = true);
+std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out, bool checkScenes = true);
+// Every scene the grid names (base or the scene axis) exists and is a file: "" or an error naming it.
+std::string checkSweepScenes(const SweepSpec& spec);
 
 // Number of grid points (saturates at UINT64_MAX).
 uint64_t gridSize(const SweepSpec& spec);
