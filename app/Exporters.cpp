@@ -109,6 +109,27 @@ std::string writeCsv(const std::string& path, const std::vector<FrameRecord>& ro
     return "";
 }
 
+namespace {
+
+nlohmann::json lightsJson(const TileDumpInfo& info) {
+    nlohmann::json lights = nlohmann::json::array();
+    for (size_t i = 0; i + 3 < info.lights.size(); i += 4)
+        lights.push_back({info.lights[i], info.lights[i + 1], info.lights[i + 2], info.lights[i + 3]});
+    return lights;
+}
+
+std::string writeJson(const std::string& path, const nlohmann::json& j) {
+    errno = 0;
+    std::ofstream out(path, std::ios::trunc);
+    if (!out) return sysErr(path);
+    out << j.dump();
+    out.flush();
+    if (!out) return sysErr(path);
+    return "";
+}
+
+}  // namespace
+
 std::string writeTileDump(const std::string& path, const TileDumpInfo& info, const binning::TileLists& L) {
     using nlohmann::json;
     json j;
@@ -122,10 +143,7 @@ std::string writeTileDump(const std::string& path, const TileDumpInfo& info, con
     j["tiles"] = {L.grid.tilesX, L.grid.tilesY};
     j["view"] = std::vector<float>(info.view, info.view + 16);
     j["proj"] = std::vector<float>(info.proj, info.proj + 16);
-    json lights = json::array();
-    for (size_t i = 0; i + 3 < info.lights.size(); i += 4)
-        lights.push_back({info.lights[i], info.lights[i + 1], info.lights[i + 2], info.lights[i + 3]});
-    j["lights"] = std::move(lights);
+    j["lights"] = lightsJson(info);
     json lists = json::array();
     size_t tiles = size_t(L.grid.tilesX) * L.grid.tilesY;
     for (size_t t = 0; t < tiles; ++t)
@@ -138,13 +156,7 @@ std::string writeTileDump(const std::string& path, const TileDumpInfo& info, con
             db.push_back(b.x > b.y ? json(nullptr) : json({b.x, b.y}));
         j["depth_bounds"] = std::move(db);
     }
-    errno = 0;
-    std::ofstream out(path, std::ios::trunc);
-    if (!out) return sysErr(path);
-    out << j.dump();
-    out.flush();
-    if (!out) return sysErr(path);
-    return "";
+    return writeJson(path, j);
 }
 
 std::string writeClusterDump(const std::string& path, const TileDumpInfo& info, const binning::ClusterLists& L) {
@@ -165,10 +177,7 @@ std::string writeClusterDump(const std::string& path, const TileDumpInfo& info, 
     j["cluster_depth"] = L.depth;
     j["view"] = std::vector<float>(info.view, info.view + 16);
     j["proj"] = std::vector<float>(info.proj, info.proj + 16);
-    json lights = json::array();
-    for (size_t i = 0; i + 3 < info.lights.size(); i += 4)
-        lights.push_back({info.lights[i], info.lights[i + 1], info.lights[i + 2], info.lights[i + 3]});
-    j["lights"] = std::move(lights);
+    j["lights"] = lightsJson(info);
     json occ = json::array(), clusters = json::array(), dropped = json::array();
     for (uint32_t t = 0; t < g.tiles.tileCount(); ++t) {
         json o = json::array(), ct = json::array(), dt = json::array();
@@ -186,13 +195,7 @@ std::string writeClusterDump(const std::string& path, const TileDumpInfo& info, 
     j["clusters"] = std::move(clusters);
     j["dropped"] = std::move(dropped);
     j["visible_lights"] = L.visibleLights;
-    errno = 0;
-    std::ofstream out(path, std::ios::trunc);
-    if (!out) return sysErr(path);
-    out << j.dump();
-    out.flush();
-    if (!out) return sysErr(path);
-    return "";
+    return writeJson(path, j);
 }
 
 }  // namespace tl

@@ -262,9 +262,7 @@ std::string Lab::reloadShaders(bool force) {
     return shaderErrors();
 }
 
-std::string Lab::writeTileDump(const std::string& path) const {
-    const binning::TileLists* lists = mRenderer ? const_cast<Renderer&>(*mRenderer).tileLists() : nullptr;
-    if (!lists) return "--dump-tiles: renderer '" + mSettings.renderer + "' builds no tile lists";
+TileDumpInfo Lab::dumpInfo() const {
     TileDumpInfo info;
     info.renderer = mSettings.renderer;
     info.bounds = mSettings.bounds;
@@ -274,6 +272,13 @@ std::string Lab::writeTileDump(const std::string& path) const {
     std::memcpy(info.proj, &p[0][0], 64);
     info.lights.reserve(mLightsWorld.size() * 4);
     for (const glm::vec4& l : mLightsWorld) for (int k = 0; k < 4; ++k) info.lights.push_back(l[k]);
+    return info;
+}
+
+std::string Lab::writeTileDump(const std::string& path) const {
+    const binning::TileLists* lists = mRenderer ? const_cast<Renderer&>(*mRenderer).tileLists() : nullptr;
+    if (!lists) return "--dump-tiles: renderer '" + mSettings.renderer + "' builds no tile lists";
+    TileDumpInfo info = dumpInfo();
     info.depthBounds = mRenderer->tileDepthBounds();
     return tl::writeTileDump(path, info, *lists);
 }
@@ -281,16 +286,7 @@ std::string Lab::writeTileDump(const std::string& path) const {
 std::string Lab::writeClusterDump(const std::string& path) const {
     const binning::ClusterLists* lists = mRenderer ? mRenderer->clusterLists() : nullptr;
     if (!lists) return "--dump-clusters: renderer '" + mSettings.renderer + "' builds no cluster lists (use --renderer clustered)";
-    TileDumpInfo info;
-    info.renderer = mSettings.renderer;
-    info.bounds = mSettings.bounds;
-    info.overflow = mSettings.overflow;
-    glm::mat4 v = viewMatrix(), p = projMatrix();
-    std::memcpy(info.view, &v[0][0], 64);
-    std::memcpy(info.proj, &p[0][0], 64);
-    info.lights.reserve(mLightsWorld.size() * 4);
-    for (const glm::vec4& l : mLightsWorld) for (int k = 0; k < 4; ++k) info.lights.push_back(l[k]);
-    return tl::writeClusterDump(path, info, *lists);
+    return tl::writeClusterDump(path, dumpInfo(), *lists);
 }
 
 }  // namespace tl

@@ -59,6 +59,7 @@ public:
     std::string shaderErrors() const;
     std::string writeTileDump(const std::string& path) const;
     std::string writeClusterDump(const std::string& path) const;
+    TileDumpInfo dumpInfo() const;   // renderer, bounds, overflow, view, proj, lights of the frame
     uint64_t frameIndex() const { return mFrame; }
 
 private:
