@@ -126,7 +126,6 @@ std::string rendererNote(const Settings& s) {
     }
     if (s.renderer == "clustered") {
         add("clustered: 'per tile' stats are per cluster (mean over clusters holding geometry), saturated tiles = saturated clusters");
-        if (s.overflow == "importance") add("overflow importance is not implemented for clusters: using drop");
         if (s.clusterBuilder == "cpu") add("CPU builder: reads the occupancy back each frame (the CPU waits for the depth pre-pass)");
         if (s.depthBounds != "off") add("depth_bounds is ignored: the slices are the depth bounds");
     }

@@ -86,13 +86,6 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
     mGrid = binning::ClusterGrid::make(tiles, uint32_t(s.clusterSlices), nf.x, nf.y);
     mBounds = uint32_t(binning::parseBoundsMethod(s.bounds).value_or(binning::BoundsMethod::Sphere));
     mPolicy = binning::parseOverflowPolicy(s.overflow).value_or(binning::OverflowPolicy::Drop);
-    if (mPolicy == binning::OverflowPolicy::Importance) {
-        if (!mWarnedImportance) {
-            std::fprintf(stderr, "tilelab: clustered: overflow=importance is not implemented for clusters; using drop\n");
-            mWarnedImportance = true;
-        }
-        mPolicy = binning::OverflowPolicy::Drop;
-    }
     mDepth = uint32_t(std::max(1, s.tileDepth));
     mCpu = s.clusterBuilder == "cpu";
     mBudgetEntries = uint64_t(s.tileMemoryBudgetMb) * (1u << 20) / 4;
@@ -125,7 +118,7 @@ void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass) const {
     setUint(program, "uCapacity", mCapacity);
     setUint(program, "uSlices", mGrid.slices);
     setUint(program, "uScanTiles", mGrid.clusterCount());
-    setUint(program, "uScanLimit", mPolicy == binning::OverflowPolicy::Drop ? mDepth : 0u);
+    setUint(program, "uScanLimit", mPolicy != binning::OverflowPolicy::Unbounded ? mDepth : 0u);
     glUseProgram(program);
 }
 
@@ -186,8 +179,9 @@ void ClusteredRenderer::assignGpu(FrameContext& ctx) {
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     }
     {
-        gl::DebugGroup c("cull: cluster fill");
-        bindCompute(mCull.id(), TL_PASS_FILL);
+        const bool importance = mPolicy == binning::OverflowPolicy::Importance;
+        gl::DebugGroup c(importance ? "cull: cluster fill, importance" : "cull: cluster fill");
+        bindCompute(mCull.id(), importance ? TL_PASS_IMPORTANCE : TL_PASS_FILL);
         glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
     }
 }

@@ -19,8 +19,8 @@
 // list's capacity grows from the delayed readback of the total (never a stall), and a frame that
 // would exceed it keeps what fits and counts the rest as dropped (never out of bounds). Overflow:
 // drop (a cluster keeps its first tile_depth lights in ascending id, the rest counted as
-// dropped) and unbounded; importance is not implemented for clusters: it falls back to drop and
-// says so (stderr once, the UI's renderer notes).
+// dropped), importance (an overflowing cluster keeps its tile_depth most important lights, as
+// the tile binners rank them; radix select on the GPU) and unbounded.
 // Stats: max/mean lights per cluster (mean over occupied clusters), saturated clusters, dropped
 // refs; GPU builder: from a ring of delayed readbacks (a few frames late, as tiled-gpu).
 #pragma once
@@ -70,7 +70,7 @@ private:
     binning::ClusterGrid mGrid;
     binning::OverflowPolicy mPolicy = binning::OverflowPolicy::Drop;
     uint32_t mDepth = 1, mBounds = 0;
-    bool mCpu = false, mWarnedImportance = false, mRendered = false;
+    bool mCpu = false, mRendered = false;
     uint64_t mBudgetEntries = 0;
     // GPU structures
     gl::Buffer mSlices, mOccupancy, mHeaders, mIndices, mCounts, mStats, mSummary, mLightRecords;

@@ -60,7 +60,18 @@ struct Candidate {
     uint32_t id;
     glm::ivec4 tiles;   // tx0, ty0, tx1, ty1
     uint32_t k0, k1;    // slice range
+    glm::vec4 rect;     // pixel rect (importance)
+    float weight;       // r / max(|c|, near) (importance)
 };
+
+// Importance of a light for a tile (shared by all the tile's slices): the tile's coverage by the
+// light's pixel rect x r / max(|c|, near) -- tileImportance() of the GPU tilers.
+float clusterImportance(const Candidate& cd, const TileGrid& g, uint32_t t) {
+    const glm::vec4 r = g.tilePixelRect(t % g.tilesX, t / g.tilesX);
+    const float ox = std::max(0.0f, std::min(cd.rect.z, r.z) - std::max(cd.rect.x, r.x)) / (r.z - r.x);
+    const float oy = std::max(0.0f, std::min(cd.rect.w, r.w) - std::max(cd.rect.y, r.y)) / (r.w - r.y);
+    return ox * oy * cd.weight;
+}
 
 }  // namespace
 
@@ -70,7 +81,7 @@ void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, 
     const uint32_t tiles = tg.tileCount(), clusters = grid.clusterCount(), N = grid.slices;
     out.grid = grid;
     out.depth = std::max<uint32_t>(o.depth, 1);
-    out.policy = o.overflow == OverflowPolicy::Unbounded ? OverflowPolicy::Unbounded : OverflowPolicy::Drop;
+    out.policy = o.overflow;
     const uint64_t all = N >= 64 ? ~0ull : ((1ull << N) - 1);
     out.occupancy.assign(tiles, all);
     if (occupancy.size() == tiles)
@@ -97,7 +108,8 @@ void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, 
         if (r.x > r.z || r.y > r.w) continue;
         const float d = -c.z;
         const float pad = CLUSTER_DEPTH_PAD * (std::fabs(d) + L.w);
-        cand.push_back({i, r, grid.sliceOf(d - L.w - pad), grid.sliceOf(d + L.w + pad)});
+        cand.push_back({i, r, grid.sliceOf(d - L.w - pad), grid.sliceOf(d + L.w + pad), rect,
+                        L.w / std::max(glm::length(c), grid.nearZ)});
     }
     // Count (raw) per cluster.
     std::vector<uint32_t> raw(clusters, 0);
@@ -116,7 +128,7 @@ void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, 
     };
     for (const Candidate& cd : cand) forEach(cd, [&](uint32_t c) { ++raw[c]; });
     uint64_t total = 0;
-    const bool drop = out.policy == OverflowPolicy::Drop;
+    const bool drop = out.policy != OverflowPolicy::Unbounded;
     for (uint32_t c = 0; c < clusters; ++c) {
         const uint32_t keep = drop ? std::min(raw[c], out.depth) : raw[c];
         out.offset[c] = uint32_t(total);
@@ -124,11 +136,38 @@ void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, 
         total += keep;
     }
     out.indices.assign(size_t(total), 0u);
-    for (const Candidate& cd : cand)
-        forEach(cd, [&](uint32_t c) {
-            const uint32_t keep = raw[c] - out.dropped[c];
-            if (out.count[c] < keep) out.indices[out.offset[c] + out.count[c]++] = cd.id;
+    if (out.policy != OverflowPolicy::Importance) {
+        for (const Candidate& cd : cand)
+            forEach(cd, [&](uint32_t c) {
+                const uint32_t keep = raw[c] - out.dropped[c];
+                if (out.count[c] < keep) out.indices[out.offset[c] + out.count[c]++] = cd.id;
+            });
+        return;
+    }
+    // Importance: every candidate of an overflowing cluster is gathered (candidate index, in
+    // ascending id), then the cluster keeps its `depth` most important (ties: lower id), written
+    // in ascending id -- the rule of the tile binners and of the GPU (cluster_cull.comp).
+    std::vector<uint32_t> ovOff(clusters + 1, 0);
+    for (uint32_t c = 0; c < clusters; ++c) ovOff[c + 1] = ovOff[c] + (out.dropped[c] ? raw[c] : 0);
+    std::vector<uint32_t> ov(ovOff[clusters]), ovCur(ovOff.begin(), ovOff.end() - 1);
+    for (uint32_t ci = 0; ci < cand.size(); ++ci)
+        forEach(cand[ci], [&](uint32_t c) {
+            if (out.dropped[c]) ov[ovCur[c]++] = ci;
+            else out.indices[out.offset[c] + out.count[c]++] = cand[ci].id;
         });
+    std::vector<std::pair<float, uint32_t>> sel;
+    for (uint32_t c = 0; c < clusters; ++c) {
+        if (!out.dropped[c]) continue;
+        const uint32_t t = c / N;
+        sel.clear();
+        for (uint32_t k = ovOff[c]; k < ovOff[c + 1]; ++k) sel.push_back({clusterImportance(cand[ov[k]], tg, t), cand[ov[k]].id});
+        const uint32_t keep = raw[c] - out.dropped[c];
+        std::nth_element(sel.begin(), sel.begin() + (keep - 1), sel.end(), [](const auto& a, const auto& b) {
+            return a.first != b.first ? a.first > b.first : a.second < b.second;
+        });
+        std::sort(sel.begin(), sel.begin() + keep, [](const auto& a, const auto& b) { return a.second < b.second; });
+        for (uint32_t k = 0; k < keep; ++k) out.indices[out.offset[c] + out.count[c]++] = sel[k].second;
+    }
 }
 
 }  // namespace tl::binning

@@ -12,8 +12,10 @@
 //
 //   Lists come out in ascending light id (count pass, prefix sum, fill: one thread, exact).
 //   Drop: a cluster keeps its first `depth` ids, the rest are counted in dropped[c].
-//   Unbounded: no limit. (Importance is not implemented for clusters: the caller falls back to
-//   Drop and says so.)
+//   Importance: a cluster that overflows keeps its `depth` most important lights (the tile's
+//   coverage by the light's rect x r / max(|c|, near), as the tile binners; ties: lower id),
+//   written in ascending id, the rest counted as dropped.
+//   Unbounded: no limit.
 #pragma once
 
 #include <cstdint>
@@ -64,7 +66,7 @@ struct ClusterLists {
 
 struct ClusterOptions {
     BoundsMethod bounds = BoundsMethod::Sphere;
-    OverflowPolicy overflow = OverflowPolicy::Drop;   // Drop or Unbounded
+    OverflowPolicy overflow = OverflowPolicy::Drop;
     uint32_t depth = 128;
 };
 

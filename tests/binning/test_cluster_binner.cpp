@@ -131,3 +131,30 @@ TEST(ClusterBinner, OccupancyDropAndUnbounded) {
     EXPECT_EQ(dr.saturatedClusters(), uint32_t(std::count_if(un.count.begin(), un.count.end(), [](uint32_t n) { return n >= 5; })));
     EXPECT_EQ(un.occupiedClusters(), uint32_t([&] { uint32_t n = 0; for (uint64_t m : occ) n += __builtin_popcountll(m); return n; }()));
 }
+
+TEST(ClusterBinner, ImportanceKeepsTheMostImportantInAscendingId) {
+    TileGrid tg = TileGrid::make(320, 180, 32);
+    test::Scene sc = test::randomScene(4, tg, 2000);
+    ClusterGrid g = grid(16, tg);
+    ClusterOptions o;
+    o.overflow = OverflowPolicy::Unbounded;
+    ClusterLists un, im, dr;
+    binClusters(sc.lights, sc.view, sc.proj, g, {}, o, un);
+    o.overflow = OverflowPolicy::Importance;
+    o.depth = 4;
+    binClusters(sc.lights, sc.view, sc.proj, g, {}, o, im);
+    o.overflow = OverflowPolicy::Drop;
+    binClusters(sc.lights, sc.view, sc.proj, g, {}, o, dr);
+    EXPECT_EQ(im.count, dr.count);
+    EXPECT_EQ(im.dropped, dr.dropped);
+    ASSERT_GT(im.droppedRefs(), 0u);
+    int differentFromDrop = 0;
+    for (uint32_t c = 0; c < g.clusterCount(); ++c) {
+        auto a = im.list(c), all = un.list(c), d = dr.list(c);
+        ASSERT_TRUE(std::is_sorted(a.begin(), a.end()));
+        for (uint32_t id : a) ASSERT_TRUE(std::binary_search(all.begin(), all.end(), id));
+        differentFromDrop += !std::equal(a.begin(), a.end(), d.begin(), d.end());
+        if (im.dropped[c] == 0) ASSERT_TRUE(std::equal(a.begin(), a.end(), all.begin(), all.end()));
+    }
+    EXPECT_GT(differentFromDrop, 0) << "importance should keep other lights than drop somewhere";
+}

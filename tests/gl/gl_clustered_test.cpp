@@ -150,3 +150,33 @@ TEST(Clustered, DumpClusters) {
     t.lab.frame(0);
     EXPECT_NE(t.lab.writeClusterDump(path).find("builds no cluster lists"), std::string::npos);
 }
+
+TEST(Clustered, ImportanceGpuEqualsCpu) {
+    Settings s = clusteredSettings("gpu");
+    s.lights = 400;
+    s.tileDepth = 3;
+    s.overflow = "importance";
+    test::TestLab t(s, test::roomLights(400, 9, 2.0f, 5.0f));
+    binning::ClusterLists g = renderClusters(t);
+    s.clusterBuilder = "cpu";
+    EXPECT_EQ(t.lab.apply(s), "");
+    binning::ClusterLists c = renderClusters(t);
+    s.overflow = "drop";
+    EXPECT_EQ(t.lab.apply(s), "");
+    binning::ClusterLists d = renderClusters(t);
+    ASSERT_GT(c.droppedRefs(), 0u);
+    EXPECT_EQ(g.count, c.count);
+    uint64_t entries = 0, mismatched = 0, differsFromDrop = 0;
+    for (uint32_t k = 0; k < g.grid.clusterCount(); ++k) {
+        auto a = g.list(k), b = c.list(k), e = d.list(k);
+        ASSERT_TRUE(std::is_sorted(a.begin(), a.end()));
+        std::vector<uint32_t> x(a.begin(), a.end()), y(b.begin(), b.end()), diff;
+        std::set_symmetric_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(diff));
+        entries += y.size();
+        mismatched += diff.size();
+        differsFromDrop += !std::equal(b.begin(), b.end(), e.begin(), e.end());
+    }
+    EXPECT_GT(differsFromDrop, 0u) << "importance should keep other lights than drop";
+    // Float rounding of the importance (CPU vs GPU) may swap near-equal lights.
+    EXPECT_LE(double(mismatched), 0.01 * double(entries)) << mismatched << " of " << entries;
+}
