@@ -247,8 +247,10 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
     }
     ImGui::Separator();
     for (const char* g : GROUPS) {
-        if (ImGui::CollapsingHeader(g, std::string(g) == "Renderer" || std::string(g) == "Tiling"
-                                           ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+        const std::string group = g;
+        if (group == "Clustered" && s.renderer != "clustered") continue;   // only its own settings
+        if (group == "Clustered") ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+        if (ImGui::CollapsingHeader(g, group == "Renderer" || group == "Tiling" ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
             if (std::string(g) == "Tiling") {
                 for (int ts : {8, 16, 32, 64}) {
                     char lbl[16];
