@@ -4,6 +4,9 @@
 # bench_binning + the libraries bundle-libs collected + sponza/): scripts/gpu-session.sh STAGE OUT_DIR
 #   A: CPU binning benchmark on the machine's cores, assets/sweeps/gpu-tiling.json (tilers x
 #      16..1M lights x depth bounds), gpu-clustered.json (atrium + Sponza), Sponza x every renderer
+#   C: the goals only, for a short call (~420 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
+#      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
+#      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
 #   B: gpu-renderers.json (MSAA, transparency), thesis-appendix2.json (full grid, landscape + Sponza),
 #      scale.json, gpu-tile-sizes.json, the 10,000-frame soak
 # Every step has its own time cap (SIGINT: a sweep keeps the rows done), so a slow step cannot
@@ -32,6 +35,18 @@ case "$STAGE" in
     RENDERERS="forward tiled-cpu tiled-gpu tiled-gpu-atomic deferred tiled-deferred clustered" LIGHTS="256 1024 4096" \
       SCENES=sponza LAYOUTS=compact timeout 150 scripts/gpu-bench.sh gpurun "$OUT/sponza" $SPONZA 20
     echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
+    ;;
+  C)
+    sweep 60 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
+    sweep 90 tiling assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=off \
+      --sweep-axis lights=1024,4096,100000,1000000
+    sweep 90 renderers assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium --sweep-axis lights=2000
+    sweep 45 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=tiled-gpu,clustered --sweep-axis depth_bounds=off,bitmask --sweep-axis tile_size=16,32 \
+      --sweep-axis light_radius=0.5
+    timeout 40 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)/real' \
+      --benchmark_min_time=0.1 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"
+    timeout 60 gpurun/tilelab-soak 3000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"
     ;;
   B)
     sweep 170 renderers assets/sweeps/gpu-renderers.json
