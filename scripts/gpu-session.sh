@@ -4,7 +4,7 @@
 # bench_binning + the libraries bundle-libs collected + sponza/): scripts/gpu-session.sh STAGE OUT_DIR
 #   A: CPU binning benchmark on the machine's cores, assets/sweeps/gpu-tiling.json (tilers x
 #      16..1M lights x depth bounds), gpu-clustered.json (atrium + Sponza), Sponza x every renderer
-#   C: the goals only, for a short call (~420 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
+#   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
 #   B: gpu-renderers.json (MSAA, transparency), thesis-appendix2.json (full grid, landscape + Sponza),
@@ -17,11 +17,15 @@ export LD_LIBRARY_PATH="$PWD/gpurun${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" TILELA
 BIN=gpurun/tilelab-headless
 SPONZA=gpurun/sponza/Sponza.gltf
 { nvidia-smi --query-gpu=name,driver_version --format=csv,noheader; nproc; lscpu | grep -i "model name"; } > "$OUT/gpu.txt" 2>&1
+# TAR_TO=FILE: after every step, pack OUT_DIR into FILE (a device call killed by its limit still
+# returns what was packed).
+pack() { [ -n "${TAR_TO:-}" ] && tar czf "$TAR_TO.tmp" -C "$(dirname "$OUT")" "$(basename "$OUT")" && mv "$TAR_TO.tmp" "$TAR_TO"; true; }
 sweep() {   # sweep CAP_S NAME FILE [extra args]
   local cap="$1" name="$2" file="$3"; shift 3
   local t0=$SECONDS
   timeout -s INT "$cap" $BIN --headless --sweep "$file" --out "$OUT/$name.csv" "$@" 2>>"$OUT/stderr.txt"
   echo "$name: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
+  pack
 }
 case "$STAGE" in
   A)
@@ -37,16 +41,16 @@ case "$STAGE" in
     echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
     ;;
   C)
-    sweep 60 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
-    sweep 90 tiling assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=off \
+    sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
+    sweep 70 tiling assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=off \
       --sweep-axis lights=1024,4096,100000,1000000
-    sweep 90 renderers assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium --sweep-axis lights=2000
-    sweep 45 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+    sweep 70 renderers assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium --sweep-axis lights=2000
+    sweep 35 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=tiled-gpu,clustered --sweep-axis depth_bounds=off,bitmask --sweep-axis tile_size=16,32 \
       --sweep-axis light_radius=0.5
-    timeout 40 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)/real' \
-      --benchmark_min_time=0.1 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"
-    timeout 60 gpurun/tilelab-soak 3000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"
+    timeout 25 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)/real' \
+      --benchmark_min_time=0.1 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+    timeout 40 gpurun/tilelab-soak 3000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"; pack
     ;;
   B)
     sweep 170 renderers assets/sweeps/gpu-renderers.json
@@ -57,3 +61,4 @@ case "$STAGE" in
     ;;
 esac
 echo "stage $STAGE done: $(ls "$OUT" | wc -l) files" >> "$OUT/log.txt"
+pack
