@@ -12,6 +12,8 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include "ClusterBinner.h"
+
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -80,9 +82,40 @@ void cameraInput(GLFWwindow* w, Camera& cam, double dt, const SceneData& scene) 
 void inspectTiles(GLFWwindow* w, Lab& lab, ui::UiState& ui, int fbw, int fbh) {
     ui.hovered.valid = false;
     ui.summary.valid = false;
-    bool cpuLists = lab.settings().renderer == "tiled-cpu";
+    const Settings& st = lab.settings();
+    const bool clustered = st.renderer == "clustered";
+    bool cpuLists = st.renderer == "tiled-cpu" || (clustered && st.clusterBuilder == "cpu");
     if (!cpuLists && !ui.readBackGpuLists) { ui.pinned.valid = false; return; }
-    const binning::TileLists* L = lab.renderer().tileLists();
+    // clustered: a tile's list here is the union of its clusters' lists (what its pixels may see).
+    static binning::TileLists clusterView;
+    const binning::ClusterLists* C = clustered ? lab.renderer().clusterLists() : nullptr;
+    if (C) {
+        const auto& cg = C->grid;
+        clusterView.grid = cg.tiles;
+        clusterView.depth = C->depth;
+        clusterView.policy = C->policy;
+        clusterView.visibleLights = C->visibleLights;
+        const uint32_t tiles = cg.tiles.tileCount();
+        clusterView.offset.assign(tiles, 0);
+        clusterView.count.assign(tiles, 0);
+        clusterView.dropped.assign(tiles, 0);
+        clusterView.indices.clear();
+        std::vector<uint32_t> u;
+        for (uint32_t t = 0; t < tiles; ++t) {
+            u.clear();
+            for (uint32_t k = 0; k < cg.slices; ++k) {
+                auto l = C->list(cg.index(t, k));
+                u.insert(u.end(), l.begin(), l.end());
+                clusterView.dropped[t] += C->dropped[cg.index(t, k)];
+            }
+            std::sort(u.begin(), u.end());
+            u.erase(std::unique(u.begin(), u.end()), u.end());
+            clusterView.offset[t] = uint32_t(clusterView.indices.size());
+            clusterView.count[t] = uint32_t(u.size());
+            clusterView.indices.insert(clusterView.indices.end(), u.begin(), u.end());
+        }
+    }
+    const binning::TileLists* L = clustered ? (C ? &clusterView : nullptr) : lab.renderer().tileLists();
     if (!L || L->count.empty()) { ui.pinned.valid = false; return; }
     const auto& g = L->grid;
     // Histogram: 32 bins up to the largest count.
@@ -111,6 +144,12 @@ void inspectTiles(GLFWwindow* w, Lab& lab, ui::UiState& ui, int fbw, int fbh) {
         t.depth = L->policy == binning::OverflowPolicy::Unbounded ? 0 : int(L->depth);
         auto list = L->list(uint32_t(t.index));
         t.firstIds.assign(list.begin(), list.begin() + std::min<size_t>(16, list.size()));
+        t.slices.clear();
+        if (C)
+            for (uint32_t k = 0; k < C->grid.slices; ++k)
+                if ((C->occupancy[uint32_t(t.index)] >> k) & 1u)
+                    t.slices += std::to_string(k) + ":" + std::to_string(C->count[C->grid.index(uint32_t(t.index), k)]) +
+                                (C->dropped[C->grid.index(uint32_t(t.index), k)] ? "+" + std::to_string(C->dropped[C->grid.index(uint32_t(t.index), k)]) : "") + " ";
     };
     if (px >= 0 && py >= 0 && px < int(g.width) && py < int(g.height)) {
         fill(ui.hovered, uint32_t(px) / g.tileSize, uint32_t(py) / g.tileSize);

@@ -202,7 +202,8 @@ void drawTileInspector(const UiState& st) {
         const TileInfo& t = st.hovered;
         ImGui::BeginTooltip();
         ImGui::Text("tile %d (%d, %d)", t.index, t.tx, t.ty);
-        ImGui::Text("lights %d / depth %d", t.count, t.depth);
+        ImGui::Text(t.slices.empty() ? "lights %d / depth %d" : "lights %d (all its clusters) / depth %d per cluster", t.count, t.depth);
+        if (!t.slices.empty()) ImGui::TextWrapped("slice:lights %s", t.slices.c_str());
         if (t.dropped > 0) ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "dropped %d", t.dropped);
         std::string ids;
         for (unsigned id : t.firstIds) ids += std::to_string(id) + " ";

@@ -23,6 +23,7 @@ struct TileInfo {
     int count = 0, dropped = 0, depth = 0;
     std::vector<unsigned> firstIds;                  // up to 16
     std::vector<std::array<float, 4>> lightRects;    // pinned: screen rects (window pixels, y down)
+    std::string slices;                              // clustered: "slice:lights" of its occupied clusters
 };
 
 struct TileSummary {                // for the histogram and the stats, from the last lists
