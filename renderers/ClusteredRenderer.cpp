@@ -23,24 +23,6 @@ namespace {
 
 constexpr uint64_t INITIAL_CAPACITY = 1u << 20;   // index entries before the first readback
 
-void setUint(GLuint program, const char* name, uint32_t v) {
-    GLint loc = glGetUniformLocation(program, name);
-    if (loc >= 0) glProgramUniform1ui(program, loc, v);
-}
-
-size_t ensureBuffer(gl::Buffer& buf, size_t& have, size_t bytes, const std::string& name) {
-    bytes = std::max<size_t>(bytes, 16);
-    if (!buf || have < bytes) {
-        buf = gl::makeBuffer(name, bytes, nullptr, 0);
-        have = bytes;
-    }
-    return have;
-}
-
-void clearBuffer(GLuint buffer, size_t bytes) {
-    glClearNamedBufferSubData(buffer, GL_R32UI, 0, GLsizeiptr(bytes), GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
-}
-
 uint32_t divUp(uint32_t a, uint32_t b) { return (a + b - 1) / b; }
 
 }  // namespace
@@ -90,16 +72,19 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
     mCpu = s.clusterBuilder == "cpu";
     mBudgetEntries = uint64_t(s.tileMemoryBudgetMb) * (1u << 20) / 4;
     const uint32_t t = tiles.tileCount(), c = mGrid.clusterCount();
-    ensureBuffer(mSlices, mSliceBytes, (TL_MAX_CLUSTER_SLICES + 1) * 4, "clustered: slice boundaries");
-    glNamedBufferSubData(mSlices.id(), 0, GLsizeiptr(mGrid.boundary.size() * 4), mGrid.boundary.data());
-    ensureBuffer(mOccupancy, mOccBytes, size_t(t) * 8, "clustered: occupancy (slice bits per tile)");
-    ensureBuffer(mHeaders, mHeaderBytes, size_t(c) * sizeof(GpuTileHeader), "clustered: cluster headers");
-    ensureBuffer(mCounts, mCountBytes, size_t(c) * 4, "clustered: cluster counts");
-    ensureBuffer(mSummary, mSummaryBytes, size_t(t) * 16, "clustered: per-tile summary");
-    if (!mCpu) ensureBuffer(mLightRecords, mRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, "clustered: light records");
+    gl::growBuffer(mSlices, mSliceBytes, (TL_MAX_CLUSTER_SLICES + 1) * 4, "clustered: slice boundaries");
+    if (mGrid.boundary != mUploadedBoundary) {   // changes only with slices, near or far
+        glNamedBufferSubData(mSlices.id(), 0, GLsizeiptr(mGrid.boundary.size() * 4), mGrid.boundary.data());
+        mUploadedBoundary = mGrid.boundary;
+    }
+    gl::growBuffer(mOccupancy, mOccBytes, size_t(t) * 8, "clustered: occupancy (slice bits per tile)");
+    gl::growBuffer(mHeaders, mHeaderBytes, size_t(c) * sizeof(GpuTileHeader), "clustered: cluster headers");
+    gl::growBuffer(mCounts, mCountBytes, size_t(c) * 4, "clustered: cluster counts");
+    gl::growBuffer(mSummary, mSummaryBytes, size_t(t) * 16, "clustered: per-tile summary");
+    if (!mCpu) gl::growBuffer(mLightRecords, mRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, "clustered: light records");
     uint64_t want = std::max<uint64_t>({INITIAL_CAPACITY, mIndexBytes / 4, uint64_t(mWantCapacity) + mWantCapacity / 4});
     want = std::min<uint64_t>({want, mBudgetEntries, 0xffffffffu / 4});
-    ensureBuffer(mIndices, mIndexBytes, size_t(want) * 4, "clustered: cluster light indices");
+    gl::growBuffer(mIndices, mIndexBytes, size_t(want) * 4, "clustered: cluster light indices");
     mCapacity = uint32_t(std::min<uint64_t>(mIndexBytes / 4, mBudgetEntries));
 }
 
@@ -112,13 +97,13 @@ void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass) const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_OCCUPANCY, mOccupancy.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SUMMARY, mSummary.id());
     if (mLightRecords) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_LIGHTS, mLightRecords.id());
-    setUint(program, "uBounds", mBounds);
-    setUint(program, "uDepth", mDepth);
-    setUint(program, "uPass", pass);
-    setUint(program, "uCapacity", mCapacity);
-    setUint(program, "uSlices", mGrid.slices);
-    setUint(program, "uScanTiles", mGrid.clusterCount());
-    setUint(program, "uScanLimit", mPolicy != binning::OverflowPolicy::Unbounded ? mDepth : 0u);
+    gl::setUniform(program, "uBounds", mBounds);
+    gl::setUniform(program, "uDepth", mDepth);
+    gl::setUniform(program, "uPass", pass);
+    gl::setUniform(program, "uCapacity", mCapacity);
+    gl::setUniform(program, "uSlices", mGrid.slices);
+    gl::setUniform(program, "uScanTiles", mGrid.clusterCount());
+    gl::setUniform(program, "uScanLimit", mPolicy != binning::OverflowPolicy::Unbounded ? mDepth : 0u);
     glUseProgram(program);
 }
 
@@ -141,7 +126,7 @@ void ClusteredRenderer::occupancy(FrameContext& ctx) {
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
         glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
-        setUint(mMark.id(), "uSlices", mGrid.slices);
+        gl::setUniform(mMark.id(), "uSlices", mGrid.slices);
         mMark.use();
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
@@ -157,7 +142,7 @@ void ClusteredRenderer::occupancy(FrameContext& ctx) {
 void ClusteredRenderer::assignGpu(FrameContext& ctx) {
     gl::DebugGroup g("cluster light assignment (GPU: count, scan, fill)");
     if (!mCull.valid() || !mScan.valid() || !mLightsProg.valid()) {
-        clearBuffer(mHeaders.id(), size_t(mGrid.clusterCount()) * sizeof(GpuTileHeader));
+        gl::clearBufferWords(mHeaders.id(), size_t(mGrid.clusterCount()) * sizeof(GpuTileHeader));
         return;
     }
     {
@@ -208,7 +193,7 @@ void ClusteredRenderer::assignCpu(FrameContext& ctx) {
         mHeaderData[c].data = glm::uvec4(uint32_t(std::min<uint64_t>(off, mBudgetEntries)), fits, mLists.dropped[c] + n - fits, 0);
     }
     size_t entries = std::min<size_t>(mLists.indices.size(), size_t(mBudgetEntries));
-    ensureBuffer(mIndices, mIndexBytes, entries * 4, "clustered: cluster light indices");
+    gl::growBuffer(mIndices, mIndexBytes, entries * 4, "clustered: cluster light indices");
     glInvalidateBufferData(mHeaders.id());
     glNamedBufferSubData(mHeaders.id(), 0, GLsizeiptr(clusters) * 16, mHeaderData.data());
     if (entries) {
@@ -290,7 +275,7 @@ void ClusteredRenderer::render(FrameContext& ctx) {
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
     ctx.timers.tiling.begin(ctx.frameIndex);
-    clearBuffer(mStats.id(), 16);
+    gl::clearBufferWords(mStats.id(), 16);
     occupancy(ctx);
     if (mCpu) assignCpu(ctx);
     else assignGpu(ctx);
@@ -305,7 +290,7 @@ void ClusteredRenderer::render(FrameContext& ctx) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SLICES, mSlices.id());
-    setUint(mShade.id(), "uSlices", mGrid.slices);
+    gl::setUniform(mShade.id(), "uSlices", mGrid.slices);
     mPasses.shade(ctx, mShade);
     if (!mCpu) queueReadback();
     mRendered = true;
@@ -315,30 +300,16 @@ const binning::ClusterLists* ClusteredRenderer::clusterLists() const {
     if (!mRendered) return nullptr;
     if (mListsValid) return &mLists;
     const uint32_t tiles = mGrid.tiles.tileCount(), clusters = mGrid.clusterCount();
-    std::vector<glm::uvec4> headers(clusters);
     std::vector<uint64_t> occ(tiles);
     glm::uvec4 stats(0);
-    glGetNamedBufferSubData(mHeaders.id(), 0, GLsizeiptr(clusters) * 16, headers.data());
     glGetNamedBufferSubData(mOccupancy.id(), 0, GLsizeiptr(tiles) * 8, occ.data());
     glGetNamedBufferSubData(mStats.id(), 0, 16, &stats);
     binning::ClusterLists& l = mLists;
     l.grid = mGrid;
     l.depth = mDepth;
     l.policy = mPolicy;
-    l.occupancy = occ;
-    l.offset.resize(clusters);
-    l.count.resize(clusters);
-    l.dropped.resize(clusters);
-    size_t used = 0;
-    for (uint32_t c = 0; c < clusters; ++c) {
-        l.offset[c] = headers[c].x;
-        l.count[c] = headers[c].y;
-        l.dropped[c] = headers[c].z;
-        used = std::max<size_t>(used, size_t(headers[c].x) + headers[c].y);
-    }
-    used = std::min<size_t>(used, mIndexBytes / 4);
-    l.indices.assign(used, 0u);
-    if (used) glGetNamedBufferSubData(mIndices.id(), 0, GLsizeiptr(used * 4), l.indices.data());
+    l.occupancy = std::move(occ);
+    gl::readListHeaders(mHeaders.id(), mIndices.id(), mIndexBytes, clusters, l.offset, l.count, l.dropped, l.indices);
     l.visibleLights = stats.x;
     mListsValid = true;
     return &mLists;

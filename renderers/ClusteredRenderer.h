@@ -68,6 +68,7 @@ private:
     ScenePasses mPasses;
     gl::Program mShade, mOccSS, mOccMS, mMark, mLightsProg, mCull, mScan, mSummaryProg;
     binning::ClusterGrid mGrid;
+    std::vector<float> mUploadedBoundary;   // what mSlices holds
     binning::OverflowPolicy mPolicy = binning::OverflowPolicy::Drop;
     uint32_t mDepth = 1, mBounds = 0;
     bool mCpu = false, mRendered = false;

@@ -23,37 +23,13 @@ namespace {
 // Unbounded lists: first capacity guess (entries) before any readback, and its ceiling.
 constexpr uint64_t INITIAL_CAPACITY_CAP = 4u << 20;   // 4 Mi entries = 16 MiB
 
-void setUint(GLuint program, const char* name, uint32_t v) {
-    GLint loc = glGetUniformLocation(program, name);
-    if (loc >= 0) glProgramUniform1ui(program, loc, v);
-}
-
-void setUvec2(GLuint program, const char* name, uint32_t x, uint32_t y) {
-    GLint loc = glGetUniformLocation(program, name);
-    if (loc >= 0) glProgramUniform2ui(program, loc, x, y);
-}
-
 uint32_t parseDepthMode(const std::string& s) {
     if (s == "minmax") return TL_DEPTHB_MINMAX;
     if (s == "bitmask") return TL_DEPTHB_BITMASK;
     return TL_DEPTHB_OFF;
 }
 
-void clearBuffer(GLuint buffer, size_t bytes) {
-    glClearNamedBufferSubData(buffer, GL_R32UI, 0, GLsizeiptr(bytes), GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
-}
-
 uint32_t divUp(uint32_t a, uint32_t b) { return (a + b - 1) / b; }
-
-// Grows `buf` to hold at least `bytes` (never shrinks); returns its size.
-size_t ensureBuffer(gl::Buffer& buf, size_t& have, size_t bytes, const char* name) {
-    bytes = std::max<size_t>(bytes, 16);
-    if (!buf || have < bytes) {
-        buf = gl::makeBuffer(name, bytes, nullptr, 0);
-        have = bytes;
-    }
-    return have;
-}
 
 }  // namespace
 
@@ -119,9 +95,9 @@ std::string TiledGpuRenderer::shaderErrors() const {
 
 void TiledGpuRenderer::configureSet(ListSet& set, uint32_t tiles, uint64_t guess, bool unbounded, bool cursors,
                                     const std::string& what) {
-    ensureBuffer(set.headers, set.headerBytes, size_t(tiles) * sizeof(GpuTileHeader), (what + " headers").c_str());
-    ensureBuffer(set.counts, set.countBytes, size_t(tiles) * 4, (what + " counters").c_str());
-    if (cursors) ensureBuffer(set.cursors, set.cursorBytes, size_t(tiles) * 4, (what + " fill cursors").c_str());
+    gl::growBuffer(set.headers, set.headerBytes, size_t(tiles) * sizeof(GpuTileHeader), (what + " headers").c_str());
+    gl::growBuffer(set.counts, set.countBytes, size_t(tiles) * 4, (what + " counters").c_str());
+    if (cursors) gl::growBuffer(set.cursors, set.cursorBytes, size_t(tiles) * 4, (what + " fill cursors").c_str());
     uint64_t entries;
     if (unbounded) {
         // No readback inside the frame: start from a guess, grow from the delayed total.
@@ -130,7 +106,7 @@ void TiledGpuRenderer::configureSet(ListSet& set, uint32_t tiles, uint64_t guess
     } else {
         entries = uint64_t(tiles) * mDepth;
     }
-    ensureBuffer(set.indices, set.indexBytes, size_t(entries) * 4, (what + " light indices").c_str());
+    gl::growBuffer(set.indices, set.indexBytes, size_t(entries) * 4, (what + " light indices").c_str());
     set.capacity = uint32_t(std::min<uint64_t>(set.indexBytes / 4, 0xffffffffu));
 }
 
@@ -159,8 +135,8 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     configureSet(mOpaque, tiles, guess, mUnbounded, cursors, n + ": tile");
     if (mTransparentLists) configureSet(mTransparent, tiles, guess, mUnbounded, cursors, n + ": transparent tile");
     if (mMode == Mode::Ordered)
-        ensureBuffer(mLightRecords, mLightRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, (n + ": light records").c_str());
-    if (mDepthMode != TL_DEPTHB_OFF) ensureBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
+        gl::growBuffer(mLightRecords, mLightRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, (n + ": light records").c_str());
+    if (mDepthMode != TL_DEPTHB_OFF) gl::growBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
     if (mTwoLevel) {
         mCoarseX = divUp(mGrid.tilesX, TL_COARSE_FACTOR);
         mCoarseY = divUp(mGrid.tilesY, TL_COARSE_FACTOR);
@@ -183,14 +159,14 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarse.headers.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarse.indices.id());
     if (mLightRecords) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHT_RECORDS, mLightRecords.id());
-    setUint(program, "uBounds", mBounds);
-    setUint(program, "uDepth", mDepth);
-    setUint(program, "uPass", pass);
-    setUint(program, "uCapacity", set.capacity);
-    setUint(program, "uDepthMode", depthMode);
-    setUint(program, "uLevel", level);
-    setUint(program, "uScanTiles", level == TL_LEVEL_COARSE ? mCoarseX * mCoarseY : 0u);
-    setUvec2(program, "uCoarseGrid", mCoarseX, mCoarseY);
+    gl::setUniform(program, "uBounds", mBounds);
+    gl::setUniform(program, "uDepth", mDepth);
+    gl::setUniform(program, "uPass", pass);
+    gl::setUniform(program, "uCapacity", set.capacity);
+    gl::setUniform(program, "uDepthMode", depthMode);
+    gl::setUniform(program, "uLevel", level);
+    gl::setUniform(program, "uScanTiles", level == TL_LEVEL_COARSE ? mCoarseX * mCoarseY : 0u);
+    gl::setUniform(program, "uCoarseGrid", mCoarseX, mCoarseY);
     glUseProgram(program);
 }
 
@@ -214,7 +190,7 @@ void TiledGpuRenderer::depthBounds(FrameContext& ctx) {
     }
     glBindTextureUnit(TL_TEX_DEPTH, ctx.targets.hdrDepth());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
-    setUint(p.id(), "uDepthMode", mDepthMode);
+    gl::setUniform(p.id(), "uDepthMode", mDepthMode);
     p.use();
     glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
     glBindTextureUnit(TL_TEX_DEPTH, 0);
@@ -287,8 +263,8 @@ void TiledGpuRenderer::cullAtomic(FrameContext& ctx, const ListSet& set, uint32_
     const uint32_t groups = divUp(ctx.lightCount, TL_ATOMIC_GROUP_SIZE);
     {
         gl::DebugGroup g("clear tile counters");
-        clearBuffer(set.counts.id(), size_t(tiles) * 4);
-        if (mUnbounded) clearBuffer(set.cursors.id(), size_t(tiles) * 4);
+        gl::clearBufferWords(set.counts.id(), size_t(tiles) * 4);
+        if (mUnbounded) gl::clearBufferWords(set.cursors.id(), size_t(tiles) * 4);
     }
     if (!mUnbounded) {
         {
@@ -320,7 +296,7 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
     ctx.timers.tiling.begin(ctx.frameIndex);
-    for (ListSet* s : {&mOpaque, &mTransparent, &mCoarse}) clearBuffer(s->stats.id(), 16);
+    for (ListSet* s : {&mOpaque, &mTransparent, &mCoarse}) gl::clearBufferWords(s->stats.id(), 16);
     bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered ? mLightsProg.valid() : mClamp.valid());
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
@@ -339,8 +315,8 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
         }
     } else {
         // No good program yet: empty lists rather than stale or undefined ones.
-        clearBuffer(mOpaque.headers.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
-        if (mTransparentLists) clearBuffer(mTransparent.headers.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
+        gl::clearBufferWords(mOpaque.headers.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
+        if (mTransparentLists) gl::clearBufferWords(mTransparent.headers.id(), size_t(mGrid.tileCount()) * sizeof(GpuTileHeader));
     }
     ctx.timers.tiling.end();
     // The fragment pass reads the lists; the readback copy and tileLists() read the buffers.
@@ -467,28 +443,14 @@ const binning::TileLists* TiledGpuRenderer::tileLists() const {
     if (mListsValid) return &mLists;
     // Synchronous: glGetNamedBufferSubData waits for the culling passes to finish.
     const uint32_t tiles = mGrid.tileCount();
-    std::vector<glm::uvec4> headers(tiles);
     glm::uvec4 stats(0);
-    glGetNamedBufferSubData(mOpaque.headers.id(), 0, GLsizeiptr(tiles * sizeof(GpuTileHeader)), headers.data());
     glGetNamedBufferSubData(mOpaque.stats.id(), 0, 16, &stats);
     binning::TileLists& l = mLists;
     l.grid = mGrid;
     l.depth = mDepth;
     l.policy = mUnbounded ? binning::OverflowPolicy::Unbounded
                : mImportance ? binning::OverflowPolicy::Importance : binning::OverflowPolicy::Drop;
-    l.offset.resize(tiles);
-    l.count.resize(tiles);
-    l.dropped.resize(tiles);
-    size_t used = 0;
-    for (uint32_t t = 0; t < tiles; ++t) {
-        l.offset[t] = headers[t].x;
-        l.count[t] = headers[t].y;
-        l.dropped[t] = headers[t].z;
-        used = std::max<size_t>(used, size_t(headers[t].x) + headers[t].y);
-    }
-    used = std::min<size_t>(used, mOpaque.indexBytes / 4);
-    l.indices.assign(used, 0u);
-    if (used) glGetNamedBufferSubData(mOpaque.indices.id(), 0, GLsizeiptr(used * 4), l.indices.data());
+    gl::readListHeaders(mOpaque.headers.id(), mOpaque.indices.id(), mOpaque.indexBytes, tiles, l.offset, l.count, l.dropped, l.indices);
     l.visibleLights = stats.x;
     mListsValid = true;
     return &mLists;

@@ -52,6 +52,48 @@ Buffer makeBuffer(const std::string& name, size_t bytes, const void* data, GLbit
     return Buffer(id);
 }
 
+size_t growBuffer(Buffer& buf, size_t& have, size_t bytes, const std::string& name) {
+    bytes = std::max<size_t>(bytes, 16);
+    if (!buf || have < bytes) {
+        buf = makeBuffer(name, bytes, nullptr, 0);
+        have = bytes;
+    }
+    return have;
+}
+
+void clearBufferWords(GLuint buffer, size_t bytes) {
+    glClearNamedBufferSubData(buffer, GL_R32UI, 0, GLsizeiptr(bytes), GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
+}
+
+void setUniform(GLuint program, const char* name, uint32_t v) {
+    GLint loc = glGetUniformLocation(program, name);
+    if (loc >= 0) glProgramUniform1ui(program, loc, v);
+}
+
+void setUniform(GLuint program, const char* name, uint32_t x, uint32_t y) {
+    GLint loc = glGetUniformLocation(program, name);
+    if (loc >= 0) glProgramUniform2ui(program, loc, x, y);
+}
+
+void readListHeaders(GLuint headers, GLuint indices, size_t indexBytes, uint32_t n, std::vector<uint32_t>& offset,
+                     std::vector<uint32_t>& count, std::vector<uint32_t>& dropped, std::vector<uint32_t>& ids) {
+    std::vector<uint32_t> h(size_t(n) * 4);
+    if (n) glGetNamedBufferSubData(headers, 0, GLsizeiptr(h.size() * 4), h.data());
+    offset.resize(n);
+    count.resize(n);
+    dropped.resize(n);
+    size_t used = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+        offset[i] = h[4 * i];
+        count[i] = h[4 * i + 1];
+        dropped[i] = h[4 * i + 2];
+        used = std::max<size_t>(used, size_t(offset[i]) + count[i]);
+    }
+    used = std::min<size_t>(used, indexBytes / 4);
+    ids.assign(used, 0u);
+    if (used) glGetNamedBufferSubData(indices, 0, GLsizeiptr(used * 4), ids.data());
+}
+
 Texture makeTexture(GLenum target, const std::string& name) {
     GLuint id = 0;
     glCreateTextures(target, 1, &id);

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 #include <utility>
 
 namespace tl::gl {
@@ -56,6 +57,19 @@ Texture makeTexture(GLenum target, const std::string& name);
 Framebuffer makeFramebuffer(const std::string& name);
 VertexArray makeVertexArray(const std::string& name);
 Sampler makeSampler(const std::string& name);
+
+// Grows `buf` to hold at least `bytes` (>= 16; never shrinks, contents not kept); `have` is its
+// size in bytes. Returns the size.
+size_t growBuffer(Buffer& buf, size_t& have, size_t bytes, const std::string& name);
+// Sets every 32-bit word of the first `bytes` of a buffer to 0.
+void clearBufferWords(GLuint buffer, size_t bytes);
+// glProgramUniform* by name; uniforms the program does not use are skipped.
+void setUniform(GLuint program, const char* name, uint32_t v);
+void setUniform(GLuint program, const char* name, uint32_t x, uint32_t y);
+// Synchronous readback (waits for the GPU) of `n` list headers uvec4(offset, count, dropped, -)
+// and of the part of the index buffer (indexBytes long) they address.
+void readListHeaders(GLuint headers, GLuint indices, size_t indexBytes, uint32_t n, std::vector<uint32_t>& offset,
+                     std::vector<uint32_t>& count, std::vector<uint32_t>& dropped, std::vector<uint32_t>& ids);
 
 // Live-object counter (all Handles): the soak test checks it stays flat.
 int liveGlObjects();
