@@ -1,6 +1,6 @@
 // cluster_common.glsl: what the clustered passes share — the slice table, the slice of a view
 // distance (the same table comparisons as binning::ClusterGrid::sliceOf, so CPU and GPU agree
-// bit for bit), the view distance of a window depth, and the cluster index.
+// bit for bit) and the cluster index (view distances: viewDistance() of frame.glsl).
 #ifndef TL_CLUSTER_COMMON_GLSL
 #define TL_CLUSTER_COMMON_GLSL
 #include "frame.glsl"
@@ -18,12 +18,6 @@ uint clusterSliceOf(float d) {
     while (k + 1u < uSlices && d >= sliceBoundary[k + 1u]) ++k;
     while (k > 0u && d < sliceBoundary[k]) --k;
     return k;
-}
-
-// View distance of a window depth (OpenGL NDC z in [-1, 1]): -z = P32 / (ndc + P22).
-float clusterViewDistance(float depth) {
-    float ndc = depth * 2.0 - 1.0;
-    return uFrame.proj[3][2] / (ndc + uFrame.proj[2][2]);
 }
 
 uint clusterIndex(uint tile, uint slice) { return tile * uSlices + slice; }

@@ -13,7 +13,7 @@ layout(std430, binding = 10) buffer ClusterOccupancyBlock { uvec2 occupancy[]; }
 void main() {
     uvec2 tile = uvec2(gl_FragCoord.xy) / uFrame.viewport.z;
     uint t = tile.y * uFrame.viewport.w + tile.x;
-    float d = clusterViewDistance(gl_FragCoord.z);
+    float d = viewDistance(gl_FragCoord.z);
     uvec2 m = tl_sliceRangeMask(clusterSliceOf(d * (1.0 - 1e-5)), clusterSliceOf(d * (1.0 + 1e-5)));
     if (m.x != 0u) atomicOr(occupancy[t].x, m.x);
     if (m.y != 0u) atomicOr(occupancy[t].y, m.y);

@@ -18,7 +18,7 @@ void main() {
     vec3 c = shadeAmbient(s);
     uvec2 tile = uvec2(gl_FragCoord.xy) / uFrame.viewport.z;
     uint t = tile.y * uFrame.viewport.w + tile.x;
-    uvec4 h = clusterHeaders[clusterIndex(t, clusterSliceOf(clusterViewDistance(gl_FragCoord.z)))].data;
+    uvec4 h = clusterHeaders[clusterIndex(t, clusterSliceOf(viewDistance(gl_FragCoord.z)))].data;
     for (uint i = 0u; i < h.y; ++i) c += shadeLight(lights[clusterIndices[h.x + i]], s, V);
     oColor = vec4(c, s.albedo.a);
 }

@@ -16,12 +16,6 @@ layout(binding = 3) uniform sampler2DMS uDepthTex;   // TL_TEX_DEPTH
 layout(binding = 3) uniform sampler2D uDepthTex;     // TL_TEX_DEPTH
 #endif
 
-// View distance of a window depth (OpenGL NDC z in [-1, 1]): -z = P32 / (ndc + P22).
-float viewDistance(float depth) {
-    float ndc = depth * 2.0 - 1.0;
-    return uFrame.proj[3][2] / (ndc + uFrame.proj[2][2]);
-}
-
 float fetchDepth(ivec2 p, int s) {
 #if TL_DEPTH_MSAA
     return texelFetch(uDepthTex, p, s).r;
