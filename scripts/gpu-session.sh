@@ -2,13 +2,13 @@
 # The GPU measurements of docs/RESULTS.md, in stages that each fit one device call (600 s).
 # Usage (repository root on the GPU machine, gpurun/ = tilelab-headless + tilelab-soak +
 # bench_binning + the libraries bundle-libs collected + sponza/): scripts/gpu-session.sh STAGE OUT_DIR
-#   A: CPU binning benchmark on the machine's cores, assets/sweeps/gpu-tiling.json (tilers x
-#      16..1M lights x depth bounds), gpu-clustered.json (atrium + Sponza), Sponza x every renderer
+#   1: assets/sweeps/gpu-tiling.json (tilers x 16..1M lights x depth bounds), gpu-renderers.json
+#      (MSAA, transparency), gpu-clustered.json (atrium + Sponza), the 10,000-frame soak
+#   2: thesis-appendix2.json (full grid, landscape + Sponza), scale.json, the CPU binning
+#      benchmark on the machine's cores, Sponza x every renderer, gpu-tile-sizes.json
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
-#   B: gpu-renderers.json (MSAA, transparency), thesis-appendix2.json (full grid, landscape + Sponza),
-#      scale.json, gpu-tile-sizes.json, the 10,000-frame soak
 # Every step has its own time cap (SIGINT: a sweep keeps the rows done), so a slow step cannot
 # take the others' results with it.
 set -u
@@ -28,17 +28,24 @@ sweep() {   # sweep CAP_S NAME FILE [extra args]
   pack
 }
 case "$STAGE" in
-  A)
+  1)   # issues 4, 5, 8
+    sweep 230 tiling assets/sweeps/gpu-tiling.json
+    sweep 150 renderers assets/sweeps/gpu-renderers.json
+    sweep 90 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
+    timeout 100 gpurun/tilelab-soak 10000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"; pack
+    ;;
+  2)   # issue 7, issue 3's 16-core benchmark, Sponza x every renderer
+    sweep 200 thesis assets/sweeps/thesis-appendix2.json --sweep-axis scene=landscape,$SPONZA
+    sweep 70 scale assets/sweeps/scale.json
     timeout 70 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real' \
       --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
       --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
-    echo "bench_binning: rc=$?" >> "$OUT/log.txt"
-    sweep 230 tiling assets/sweeps/gpu-tiling.json
-    sweep 90 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
+    echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
     t0=$SECONDS
     RENDERERS="forward tiled-cpu tiled-gpu tiled-gpu-atomic deferred tiled-deferred clustered" LIGHTS="256 1024 4096" \
       SCENES=sponza LAYOUTS=compact timeout 150 scripts/gpu-bench.sh gpurun "$OUT/sponza" $SPONZA 20
-    echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
+    echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"; pack
+    sweep 40 tile-sizes assets/sweeps/gpu-tile-sizes.json
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
@@ -51,13 +58,6 @@ case "$STAGE" in
     timeout 25 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)/real' \
       --benchmark_min_time=0.1 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
     timeout 40 gpurun/tilelab-soak 3000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"; pack
-    ;;
-  B)
-    sweep 170 renderers assets/sweeps/gpu-renderers.json
-    sweep 250 thesis assets/sweeps/thesis-appendix2.json --sweep-axis scene=landscape,$SPONZA
-    sweep 80 scale assets/sweeps/scale.json
-    sweep 50 tile-sizes assets/sweeps/gpu-tile-sizes.json
-    timeout 120 gpurun/tilelab-soak 10000 7 > "$OUT/soak.txt" 2>&1; echo "soak: rc=$?" >> "$OUT/log.txt"
     ;;
 esac
 echo "stage $STAGE done: $(ls "$OUT" | wc -l) files" >> "$OUT/log.txt"
