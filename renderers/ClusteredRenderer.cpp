@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 
 #include "gpu_shared.h"
 #include "../shaders/shared/cluster_shared.h"
@@ -38,7 +39,10 @@ ClusteredRenderer::ClusteredRenderer()
       mScan("cluster list prefix sum", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
       mSummaryProg("cluster per-tile summary", {{GL_COMPUTE_SHADER, "clustered/cluster_summary.comp"}}) {
     for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) p->build();
-    mStats = gl::makeBuffer("clustered: cull stats (visible, total refs)", 16, nullptr, 0);
+    mStats = gl::makeBuffer("clustered: cull stats (visible, total refs, coarse refs)", 16, nullptr, 0);
+    mCoarseStats = gl::makeBuffer("clustered: coarse cull stats (visible, coarse refs)", 16, nullptr, 0);
+    // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
+    if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
 }
 
 ClusteredRenderer::~ClusteredRenderer() {
@@ -86,13 +90,32 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
     want = std::min<uint64_t>({want, mBudgetEntries, 0xffffffffu / 4});
     gl::growBuffer(mIndices, mIndexBytes, size_t(want) * 4, "clustered: cluster light indices");
     mCapacity = uint32_t(std::min<uint64_t>(mIndexBytes / 4, mBudgetEntries));
+    mTwoLevel = !mCpu && ctx.lightCount > mTwoLevelThreshold;
+    if (mTwoLevel) {
+        mCoarseX = divUp(tiles.tilesX, TL_COARSE_FACTOR);
+        mCoarseY = divUp(tiles.tilesY, TL_COARSE_FACTOR);
+        const uint32_t coarse = mCoarseX * mCoarseY;
+        gl::growBuffer(mCoarseHeaders, mCoarseHeaderBytes, size_t(coarse) * sizeof(GpuTileHeader), "clustered: coarse tile headers");
+        gl::growBuffer(mCoarseCounts, mCoarseCountBytes, size_t(coarse) * 4, "clustered: coarse tile counts");
+        // Most lights meet one or a few coarse tiles; then grown from the delayed readback.
+        uint64_t cwant = std::max<uint64_t>({uint64_t(ctx.lightCount) * 4, 1u << 16, mCoarseIndexBytes / 4,
+                                             uint64_t(mWantCoarse) + mWantCoarse / 4});
+        cwant = std::min<uint64_t>({cwant, uint64_t(coarse) * ctx.lightCount, mBudgetEntries, 0xffffffffu / 4});
+        gl::growBuffer(mCoarseIndices, mCoarseIndexBytes, size_t(std::max<uint64_t>(cwant, 1)) * 4, "clustered: coarse tile light indices");
+        mCoarseCapacity = uint32_t(std::min<uint64_t>(mCoarseIndexBytes / 4, mBudgetEntries));
+    }
 }
 
-void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass) const {
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, mStats.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, mCounts.id());
+void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass, uint32_t level) const {
+    const bool coarse = level == TL_LEVEL_COARSE;   // the coarse lists take the list slots
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, coarse ? mCoarseHeaders.id() : mHeaders.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, coarse ? mCoarseIndices.id() : mIndices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, coarse ? mCoarseStats.id() : mStats.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, coarse ? mCoarseCounts.id() : mCounts.id());
+    if (mTwoLevel && !coarse) {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarseHeaders.id());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarseIndices.id());
+    }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SLICES, mSlices.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_OCCUPANCY, mOccupancy.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SUMMARY, mSummary.id());
@@ -100,10 +123,12 @@ void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass) const {
     gl::setUniform(program, "uBounds", mBounds);
     gl::setUniform(program, "uDepth", mDepth);
     gl::setUniform(program, "uPass", pass);
-    gl::setUniform(program, "uCapacity", mCapacity);
+    gl::setUniform(program, "uCapacity", coarse ? mCoarseCapacity : mCapacity);
     gl::setUniform(program, "uSlices", mGrid.slices);
-    gl::setUniform(program, "uScanTiles", mGrid.clusterCount());
-    gl::setUniform(program, "uScanLimit", mPolicy != binning::OverflowPolicy::Unbounded ? mDepth : 0u);
+    gl::setUniform(program, "uLevel", level);
+    gl::setUniform(program, "uCoarseGrid", mCoarseX, mCoarseY);
+    gl::setUniform(program, "uScanTiles", coarse ? mCoarseX * mCoarseY : mGrid.clusterCount());
+    gl::setUniform(program, "uScanLimit", !coarse && mPolicy != binning::OverflowPolicy::Unbounded ? mDepth : 0u);
     glUseProgram(program);
 }
 
@@ -151,24 +176,54 @@ void ClusteredRenderer::assignGpu(FrameContext& ctx) {
         glDispatchCompute(divUp(std::max<uint32_t>(ctx.lightCount, 1), 64), 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     }
+    const uint32_t level = mTwoLevel ? TL_LEVEL_FINE : TL_LEVEL_ONE;
+    if (mTwoLevel) buildCoarse();
     {
         gl::DebugGroup c("cull: cluster count");
-        bindCompute(mCull.id(), TL_PASS_COUNT);
+        bindCompute(mCull.id(), TL_PASS_COUNT, level);
         glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
     }
     {
         gl::DebugGroup c("prefix sum over clusters");
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        bindCompute(mScan.id(), TL_PASS_COUNT);
+        bindCompute(mScan.id(), TL_PASS_COUNT, level);
         glDispatchCompute(1, 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     }
     {
         const bool importance = mPolicy == binning::OverflowPolicy::Importance;
         gl::DebugGroup c(importance ? "cull: cluster fill, importance" : "cull: cluster fill");
-        bindCompute(mCull.id(), importance ? TL_PASS_IMPORTANCE : TL_PASS_FILL);
+        bindCompute(mCull.id(), importance ? TL_PASS_IMPORTANCE : TL_PASS_FILL, level);
         glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
     }
+}
+
+void ClusteredRenderer::buildCoarse() {
+    gl::DebugGroup g("coarse lists (two levels: count, scan, fill)");
+    const uint32_t cx = mCoarseX, cy = mCoarseY;
+    {
+        gl::DebugGroup c("cull: coarse count");
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        bindCompute(mCull.id(), TL_PASS_COUNT, TL_LEVEL_COARSE);
+        glDispatchCompute(cx, cy, 1);
+    }
+    {
+        gl::DebugGroup c("prefix sum over coarse tiles");
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        bindCompute(mScan.id(), TL_PASS_COUNT, TL_LEVEL_COARSE);
+        glDispatchCompute(1, 1, 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    }
+    {
+        gl::DebugGroup c("cull: coarse fill");
+        bindCompute(mCull.id(), TL_PASS_FILL, TL_LEVEL_COARSE);
+        glDispatchCompute(cx, cy, 1);
+    }
+    // Coarse tile 0 counted the visible lights; the coarse total goes along for the capacity.
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glCopyNamedBufferSubData(mCoarseStats.id(), mStats.id(), 0, 0, 4);
+    glCopyNamedBufferSubData(mCoarseStats.id(), mStats.id(), 4, 8, 4);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 }
 
 void ClusteredRenderer::assignCpu(FrameContext& ctx) {
@@ -262,6 +317,7 @@ void ClusteredRenderer::collectReadback(FrameContext& ctx) {
         ctx.stats.droppedRefs = double(dropped);
         ctx.stats.saturatedTiles = double(saturated);
         mWantCapacity = std::max(mWantCapacity, data[0].y);
+        mWantCoarse = std::max(mWantCoarse, data[0].z);
     }
 }
 
@@ -282,7 +338,8 @@ void ClusteredRenderer::render(FrameContext& ctx) {
     summarize();
     ctx.timers.tiling.end();
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-    ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes + mOccBytes + mCountBytes + mSummaryBytes + mSliceBytes + mRecordBytes);
+    ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes + mOccBytes + mCountBytes + mSummaryBytes + mSliceBytes + mRecordBytes +
+                                       (mTwoLevel ? mCoarseHeaderBytes + mCoarseIndexBytes + mCoarseCountBytes : 0));
     // Shading: frame block, lights, the cluster lists and the slice table.
     glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);

@@ -21,6 +21,12 @@
 // drop (a cluster keeps its first tile_depth lights in ascending id, the rest counted as
 // dropped), importance (an overflowing cluster keeps its tile_depth most important lights, as
 // the tile binners rank them; radix select on the GPU) and unbounded.
+// Two levels (GPU builder, more than twoLevelThreshold() lights, default 4096, as tiled-gpu; the
+// environment variable TILELAB_TWO_LEVEL_THRESHOLD overrides it): cluster_cull.comp first builds
+// lists per coarse tile (TL_COARSE_FACTOR^2 tiles: lights whose rect meets it and whose slice range
+// meets a slice its tiles occupy; count, scan, fill), then each tile tests only its coarse tile's
+// list, so the cost no longer grows as tiles x lights; the lists are identical to one level's. A
+// coarse list past its capacity falls back to all lights; the capacity grows from the readback.
 // Stats: max/mean lights per cluster (mean over occupied clusters), saturated clusters, dropped
 // refs; GPU builder: from a ring of delayed readbacks (a few frames late, as tiled-gpu).
 #pragma once
@@ -46,6 +52,10 @@ public:
     // The last frame's cluster lists (GPU builder: synchronous readback, waits for the GPU).
     const binning::ClusterLists* clusterLists() const override;
 
+    static constexpr uint32_t TWO_LEVEL_THRESHOLD = 4096;
+    void setTwoLevelThreshold(uint32_t lights) { mTwoLevelThreshold = lights; }
+    bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
+
 private:
     struct Readback {
         gl::Buffer buffer;
@@ -61,7 +71,8 @@ private:
     void assignGpu(FrameContext& ctx);
     void assignCpu(FrameContext& ctx);
     void summarize();
-    void bindCompute(GLuint program, uint32_t pass) const;
+    void bindCompute(GLuint program, uint32_t pass, uint32_t level = 0) const;
+    void buildCoarse();
     void queueReadback();
     void collectReadback(FrameContext& ctx);
 
@@ -77,6 +88,11 @@ private:
     gl::Buffer mSlices, mOccupancy, mHeaders, mIndices, mCounts, mStats, mSummary, mLightRecords;
     size_t mSliceBytes = 0, mOccBytes = 0, mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mSummaryBytes = 0, mRecordBytes = 0;
     uint32_t mCapacity = 0, mWantCapacity = 0;
+    // two levels
+    bool mTwoLevel = false;
+    uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD, mCoarseX = 0, mCoarseY = 0, mCoarseCapacity = 0, mWantCoarse = 0;
+    gl::Buffer mCoarseHeaders, mCoarseIndices, mCoarseCounts, mCoarseStats;
+    size_t mCoarseHeaderBytes = 0, mCoarseIndexBytes = 0, mCoarseCountBytes = 0;
     std::array<Readback, READBACK_RING> mRing;
     int mRingNext = 0;
     // CPU builder

@@ -16,6 +16,14 @@
 //                  coverage x r / max(|c|, near), tileImportance()) by a 4 x 8-bit radix select in
 //                  shared memory and writes importance > T, then ties at T by ascending id
 //                  (the CPU's rule), in ascending id
+// Two levels (uLevel, many lights; as tile_cull.comp):
+//   TL_LEVEL_ONE     each tile's workgroup tests every light's record
+//   TL_LEVEL_COARSE  the workgroup is a coarse tile (TL_COARSE_FACTOR^2 screen tiles); the buffers
+//                    bound at 1/2/5 are the coarse ones: count / fill of every light whose tile rect
+//                    meets the coarse tile and whose slice range meets a slice occupied in one of its
+//                    tiles (a superset of every cluster hit below it), ascending ids
+//   TL_LEVEL_FINE    a tile tests only its coarse tile's list (bound at 7/8), so its lists are the
+//                    one-level lists exactly; a coarse list that overflowed its capacity: all lights
 #include "tile_cull_common.glsl"
 #include "cluster_common.glsl"
 
@@ -25,6 +33,8 @@ layout(std430, binding = 1) readonly buffer ClusterHeaderBlock { GpuTileHeader c
 layout(std430, binding = 2) writeonly buffer ClusterIndexBlock { uint clusterIndices[]; };
 layout(std430, binding = 5) writeonly buffer ClusterCountBlock { uint clusterCounts[]; };
 layout(std430, binding = 10) readonly buffer ClusterOccupancyBlock { uvec2 occupancy[]; };
+layout(std430, binding = 7) readonly buffer CoarseHeaderBlock { GpuTileHeader coarseHeaders[]; };
+layout(std430, binding = 8) readonly buffer CoarseIndexBlock { uint coarseIndices[]; };
 layout(std430, binding = 12) readonly buffer ClusterLightBlock { uvec4 lightRecords[]; };
 
 const uint N = TL_CULL_GROUP_SIZE;
@@ -36,6 +46,12 @@ shared uint sVisible;
 shared uint sScan[N];
 shared uint sHist[256];
 shared uint sSel[2];
+shared uint sOcc[2];
+
+// The lights a tile tests: all of them, or (TL_LEVEL_FINE) its coarse tile's list.
+uint gSrcOffset = 0u;
+bool gFromList = false;
+uint sourceId(uint k) { return gFromList ? coarseIndices[gSrcOffset + k] : k; }
 
 // Inclusive scan of v over the workgroup (uniform control flow only); total = sum of all.
 uint scanInclusive(uint v, out uint total) {
@@ -70,12 +86,66 @@ uint importanceIn(uint id, uvec2 tile, uint k) {
     return floatBitsToUint(tileImportance(rect, c, L.w, tile));
 }
 
+// TL_LEVEL_COARSE: count (pass COUNT) or write (pass FILL, at the scanned offsets) the coarse
+// tile's candidate lights. Coarse tile 0 sees every light and counts the visible ones.
+void coarseMain() {
+    uint lid = gl_LocalInvocationID.x;
+    uvec2 ct = gl_WorkGroupID.xy;
+    uint t = ct.y * uCoarseGrid.x + ct.x;
+    uvec2 f0 = ct * TL_COARSE_FACTOR;
+    uvec2 f1 = min(f0 + uvec2(TL_COARSE_FACTOR - 1u), uvec2(tilesX(), tilesY()) - 1u);
+    uvec2 span = f1 - f0 + 1u;
+    if (lid < 2u) sOcc[lid] = 0u;
+    if (lid == 0u) sVisible = 0u;
+    barrier();
+    for (uint i = lid; i < span.x * span.y; i += N) {   // the union of its tiles' occupied slices
+        uvec2 f = f0 + uvec2(i % span.x, i / span.x);
+        uvec2 o = occupancy[f.y * tilesX() + f.x];
+        atomicOr(sOcc[0], o.x);
+        atomicOr(sOcc[1], o.y);
+    }
+    barrier();
+    uvec2 occ = uvec2(sOcc[0], sOcc[1]);
+    bool firstTile = t == 0u;
+    uint offset = 0u, room = 0u;
+    if (uPass == TL_PASS_FILL) {
+        uvec4 h = clusterHeaders[t].data;
+        offset = h.x;
+        room = h.y;
+    }
+    uint lightCount = uFrame.counts.x;
+    uint base = 0u;
+    for (uint b = 0u; b < lightCount; b += N) {
+        uint id = b + lid;
+        bool hit = false;
+        if (id < lightCount) {
+            uvec4 rec = lightRecords[id];
+            if (rec.w != 0u && firstTile) atomicAdd(sVisible, 1u);
+            uvec2 lo = uvec2(rec.x & 0xffffu, rec.x >> 16u), hi = uvec2(rec.y & 0xffffu, rec.y >> 16u);
+            hit = lo.x <= hi.x && all(lessThanEqual(lo, f1)) && all(greaterThanEqual(hi, f0)) &&
+                  (tl_sliceRangeMask(rec.z & 0xffu, rec.z >> 8u) & occ) != uvec2(0u);
+        }
+        uint total;
+        uint incl = scanInclusive(hit ? 1u : 0u, total);
+        if (hit && uPass == TL_PASS_FILL && base + incl - 1u < room) clusterIndices[offset + base + incl - 1u] = id;
+        base += total;
+    }
+    if (lid == 0u && uPass == TL_PASS_COUNT) {
+        clusterCounts[t] = base;
+        if (firstTile) cullStats.x = sVisible;
+    }
+}
+
 void main() {
+    if (uLevel == TL_LEVEL_COARSE) {
+        coarseMain();
+        return;
+    }
     uint lid = gl_LocalInvocationID.x;
     uvec2 tile = gl_WorkGroupID.xy;
     uint t = tile.y * tilesX() + tile.x;
     uvec2 occ = occupancy[t];
-    bool firstTile = t == 0u;
+    bool firstTile = t == 0u && uLevel == TL_LEVEL_ONE;   // two levels: the coarse pass counted
     if (occ == uvec2(0u) && !firstTile) {   // no geometry: every slice's count is 0
         if (uPass == TL_PASS_COUNT && lid < uSlices) clusterCounts[clusterIndex(t, lid)] = 0u;
         return;
@@ -83,14 +153,23 @@ void main() {
     if (lid < TL_MAX_CLUSTER_SLICES) sBase[lid] = 0u;
     for (uint i = lid; i < TL_MAX_CLUSTER_SLICES * W; i += N) sHit[i] = 0u;
     if (lid == 0u) sVisible = 0u;
-    uint lightCount = uFrame.counts.x;
+    uint lightCount = uFrame.counts.x;   // from here on: the number of source entries
+    if (uLevel == TL_LEVEL_FINE) {
+        uvec4 ch = coarseHeaders[(tile.y / TL_COARSE_FACTOR) * uCoarseGrid.x + tile.x / TL_COARSE_FACTOR].data;
+        if (ch.z == 0u) {   // complete coarse list (else it overflowed its capacity: all lights)
+            gFromList = true;
+            gSrcOffset = ch.x;
+            lightCount = ch.y;
+        }
+    }
     uint word = lid >> 5u, below = (1u << (lid & 31u)) - 1u;
     for (uint b = 0u; b < lightCount; b += N) {
-        uint id = b + lid;
-        if (id < lightCount) sLights[lid] = lightRecords[id];
+        uint k = b + lid;
+        uint id = k < lightCount ? sourceId(k) : 0u;
+        if (k < lightCount) sLights[lid] = lightRecords[id];
         barrier();
         uvec2 mask = uvec2(0u);
-        if (id < lightCount) {
+        if (k < lightCount) {
             uvec4 rec = sLights[lid];
             if (rec.w != 0u && firstTile) atomicAdd(sVisible, 1u);
             uvec2 lo = uvec2(rec.x & 0xffffu, rec.x >> 16u), hi = uvec2(rec.y & 0xffffu, rec.y >> 16u);
@@ -136,8 +215,8 @@ void main() {
                 sHist[lid] = 0u;   // N == 256 bins
                 barrier();
                 for (uint b = 0u; b < lightCount; b += N) {
-                    uint id = b + lid;
-                    uint bits = id < lightCount ? importanceIn(id, tile, k) : NOT_CANDIDATE;
+                    uint i = b + lid;
+                    uint bits = i < lightCount ? importanceIn(sourceId(i), tile, k) : NOT_CANDIDATE;
                     if (bits != NOT_CANDIDATE && (bits & msk) == prefix) atomicAdd(sHist[(bits >> uint(shift)) & 255u], 1u);
                 }
                 barrier();
@@ -160,8 +239,9 @@ void main() {
             // Keep importance > T, and the first `need` ties at T in ascending id.
             uint keptBase = 0u, eqBase = 0u;
             for (uint b = 0u; b < lightCount; b += N) {
-                uint id = b + lid;
-                uint bits = id < lightCount ? importanceIn(id, tile, k) : NOT_CANDIDATE;
+                uint i = b + lid;
+                uint id = i < lightCount ? sourceId(i) : 0u;
+                uint bits = i < lightCount ? importanceIn(id, tile, k) : NOT_CANDIDATE;
                 bool hit = bits != NOT_CANDIDATE;
                 bool above = hit && bits > prefix;
                 bool eq = hit && bits == prefix;

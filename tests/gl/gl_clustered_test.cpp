@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ClusterBinner.h"
+#include "ClusteredRenderer.h"
 #include "GlTestEnv.h"
 
 using namespace tl;
@@ -61,8 +62,11 @@ TEST_P(ClusteredMatchesForward, EveryChannelWithinOne) {
     EXPECT_GT(L->totalRefs(), 0u);
     // Only clusters with geometry get lists, and there are far fewer of them than clusters.
     EXPECT_LT(L->occupiedClusters(), L->grid.clusterCount() / 2);
-    for (uint32_t c = 0; c < L->grid.clusterCount(); ++c)
-        if (!((L->occupancy[c / L->grid.slices] >> (c % L->grid.slices)) & 1u)) ASSERT_EQ(L->count[c], 0u) << c;
+    for (uint32_t c = 0; c < L->grid.clusterCount(); ++c) {
+        if (!((L->occupancy[c / L->grid.slices] >> (c % L->grid.slices)) & 1u)) {
+            ASSERT_EQ(L->count[c], 0u) << c;
+        }
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Builders, ClusteredMatchesForward,
@@ -179,4 +183,41 @@ TEST(Clustered, ImportanceGpuEqualsCpu) {
     EXPECT_GT(differsFromDrop, 0u) << "importance should keep other lights than drop";
     // Float rounding of the importance (CPU vs GPU) may swap near-equal lights.
     EXPECT_LE(double(mismatched), 0.01 * double(entries)) << mismatched << " of " << entries;
+}
+
+// Two levels (coarse lists first) against one level: identical cluster lists (order, offsets,
+// dropped counts) for drop, importance and unbounded; and a coarse list past its capacity (large
+// lights, every light in every coarse tile) falls back to all lights, still identical.
+TEST(Clustered, TwoLevelListsIdenticalToOneLevel) {
+    struct Case { const char* overflow; int depth; int tile; float rmin, rmax; int lights; };
+    // The last: ~100k coarse references, past the first frame's coarse capacity (64k).
+    const Case cases[] = {{"drop", 6, 8, 0.3f, 1.5f, 3000}, {"importance", 4, 8, 0.3f, 1.5f, 3000},
+                          {"unbounded", 1, 16, 0.3f, 1.5f, 3000}, {"unbounded", 1, 8, 6.0f, 12.0f, 12000}};
+    for (const Case& c : cases) {
+        Settings s = clusteredSettings("gpu");
+        s.lights = c.lights;
+        s.overflow = c.overflow;
+        s.tileDepth = c.depth;
+        s.tileSize = c.tile;
+        test::TestLab t(s, test::roomLights(c.lights, 31, c.rmin, c.rmax));
+        auto* r = dynamic_cast<ClusteredRenderer*>(&t.lab.renderer());
+        ASSERT_NE(r, nullptr);
+        const std::string what = std::string(c.overflow) + " D=" + std::to_string(c.depth) + " S=" + std::to_string(c.tile) +
+                                 " r=" + std::to_string(c.rmax);
+        r->setTwoLevelThreshold(0xffffffffu);
+        binning::ClusterLists one = renderClusters(t);
+        EXPECT_FALSE(r->usedTwoLevel());
+        r->setTwoLevelThreshold(100);
+        binning::ClusterLists two = renderClusters(t);
+        EXPECT_TRUE(r->usedTwoLevel());
+        ASSERT_GT(one.totalRefs(), 0u) << what;
+        EXPECT_EQ(one.visibleLights, two.visibleLights) << what;
+        EXPECT_EQ(one.offset, two.offset) << what;
+        EXPECT_EQ(one.count, two.count) << what;
+        EXPECT_EQ(one.dropped, two.dropped) << what;
+        EXPECT_TRUE(one.indices == two.indices) << what;
+        if (std::string(c.overflow) != "unbounded") {
+            EXPECT_GT(one.droppedRefs(), 0u) << what << ": should overflow";
+        }
+    }
 }
