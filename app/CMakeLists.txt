@@ -5,18 +5,17 @@ target_link_libraries(tilelab_settings PUBLIC nlohmann_json::nlohmann_json)
 
 # The lab core: frame loop, CLI, exporters, headless run.
 add_library(tilelab_app STATIC Lab.cpp Cli.cpp Exporters.cpp RunHeadless.cpp Sweep.cpp Autotune.cpp)
-# The "build" column of sweep results: git describe at configure time, else the version.
-set(TILELAB_BUILD_ID "${PROJECT_VERSION}")
+# The "build" column of sweep results: git describe of the source tree at build time (not
+# configure time), else the version; the header is rewritten only when the id changes.
 find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --tags --dirty
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE _tl_describe
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _tl_git_rc)
-  if(_tl_git_rc EQUAL 0 AND _tl_describe)
-    set(TILELAB_BUILD_ID "${PROJECT_VERSION}+${_tl_describe}")
-  endif()
-endif()
-set_property(SOURCE Sweep.cpp APPEND PROPERTY COMPILE_DEFINITIONS "TILELAB_BUILD_ID=\"${TILELAB_BUILD_ID}\"")
+set(TILELAB_BUILD_ID_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tilelab_build_id.h)
+add_custom_target(tilelab_build_id
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${TILELAB_BUILD_ID_HEADER}
+          -DVERSION=${PROJECT_VERSION} "-DGIT=${GIT_EXECUTABLE}" -P ${PROJECT_SOURCE_DIR}/cmake/BuildId.cmake
+  BYPRODUCTS ${TILELAB_BUILD_ID_HEADER}
+  COMMENT "build id (git describe)" VERBATIM)
+add_dependencies(tilelab_app tilelab_build_id)
+target_include_directories(tilelab_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(tilelab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tilelab_app PUBLIC tilelab_renderers tilelab_settings CLI11::CLI11 PkgConfig::STB)
 

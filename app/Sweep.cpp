@@ -22,6 +22,7 @@
 #include "GlContext.h"
 #include "Lab.h"
 
+#include "tilelab_build_id.h"   // generated at build time (cmake/BuildId.cmake)
 #ifndef TILELAB_BUILD_ID
 #define TILELAB_BUILD_ID "unknown"
 #endif
