@@ -106,8 +106,13 @@ void TiledGpuRenderer::configureSet(ListSet& set, uint32_t tiles, uint64_t guess
     } else {
         entries = uint64_t(tiles) * mDepth;
     }
-    gl::growBuffer(set.indices, set.indexBytes, size_t(entries) * 4, (what + " light indices").c_str());
-    set.capacity = uint32_t(std::min<uint64_t>(set.indexBytes / 4, 0xffffffffu));
+    gl::growBuffer(set.indices, set.indexBytes, size_t(entries + mGuardWords) * 4, (what + " light indices").c_str());
+    set.capacity = uint32_t(std::min<uint64_t>(set.indexBytes / 4 - mGuardWords, 0xffffffffu));
+    if (mGuardWords) {   // test hook: a guard after the capacity, checked by guardIntact()
+        const uint32_t g = GUARD_WORD;
+        glClearNamedBufferSubData(set.indices.id(), GL_R32UI, GLintptr(set.capacity) * 4, GLsizeiptr(mGuardWords) * 4, GL_RED_INTEGER,
+                                  GL_UNSIGNED_INT, &g);
+    }
 }
 
 void TiledGpuRenderer::configure(FrameContext& ctx) {
@@ -420,6 +425,20 @@ void TiledGpuRenderer::cullOnly(FrameContext& ctx) {
     cull(ctx);
     queueReadback();
     mRendered = true;
+}
+
+bool TiledGpuRenderer::guardIntact() const {
+    if (!mGuardWords) return true;
+    std::vector<const ListSet*> sets{&mOpaque};
+    if (mTransparentLists) sets.push_back(&mTransparent);
+    if (mTwoLevel) sets.push_back(&mCoarse);
+    std::vector<uint32_t> g(mGuardWords);
+    for (const ListSet* s : sets) {
+        glGetNamedBufferSubData(s->indices.id(), GLintptr(s->capacity) * 4, GLsizeiptr(g.size() * 4), g.data());
+        for (uint32_t w : g)
+            if (w != GUARD_WORD) return false;
+    }
+    return true;
 }
 
 uint32_t TiledGpuRenderer::coarseOverflowTiles() const {

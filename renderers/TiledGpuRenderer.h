@@ -87,6 +87,12 @@ public:
     void setTwoLevelThreshold(uint32_t lights) { mTwoLevelThreshold = lights; }
     uint32_t twoLevelThreshold() const { return mTwoLevelThreshold; }
     bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
+    // Overflow-safety test hook: every index list (opaque, transparent, coarse) gets `words`
+    // extra words past its capacity, filled with GUARD_WORD before the culling; guardIntact()
+    // says whether the last frame left them all untouched (a synchronous readback).
+    static constexpr uint32_t GUARD_WORD = 0xdeadbeefu;
+    void setGuardWords(uint32_t words) { mGuardWords = words; }
+    bool guardIntact() const;
     // Test hook (synchronous readback): coarse tiles of the last frame whose list overflowed
     // the coarse capacity (their fine tiles then tested all lights).
     uint32_t coarseOverflowTiles() const;
@@ -101,7 +107,7 @@ private:
     struct ListSet {
         gl::Buffer headers, indices, counts, cursors, stats;
         size_t headerBytes = 0, indexBytes = 0, countBytes = 0, cursorBytes = 0;
-        uint32_t capacity = 0;       // index list capacity in entries (unbounded)
+        uint32_t capacity = 0;       // index list capacity in entries (the guard words excluded)
         uint32_t wantCapacity = 0;   // from the readback: the largest total seen
     };
     // One ring slot: [stats uvec4 of opaque, coarse, transparent][headers of `tiles` tiles].
@@ -139,6 +145,7 @@ private:
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
     bool mTwoLevel = false;        // two-level culling this frame
     uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
+    uint32_t mGuardWords = 0;
     uint32_t mCoarseX = 1, mCoarseY = 1;
     bool mUnbounded = false;
     bool mImportance = false;      // ordered mode only

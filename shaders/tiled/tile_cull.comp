@@ -41,6 +41,8 @@ shared uint sScan[N];
 shared uint sHist[256];
 shared uint sSel[2];
 shared uint sVisible;
+shared uint sHitW[N / 32u];   // one batch's hit flags, a bit per thread
+shared uint sTail;
 
 // Inclusive scan of v over the workgroup (Hillis-Steele in shared memory); total = sum of all.
 // Uniform control flow only.
@@ -56,6 +58,26 @@ uint scanInclusive(uint v, out uint total) {
     }
     uint r = sScan[lid];
     total = sScan[N - 1u];
+    barrier();
+    return r;
+}
+
+// Exclusive rank of this thread's hit among the batch's hits, and their total: the hit flags
+// are collected as bits in shared words (atomicOr), then counted with bitCount — three barriers
+// per batch instead of a log2(N)-step scan. Uniform control flow only.
+uint hitRank(bool hit, out uint total) {
+    uint lid = gl_LocalInvocationID.x, w = lid >> 5u;
+    if (lid < N / 32u) sHitW[lid] = 0u;
+    barrier();
+    if (hit) atomicOr(sHitW[w], 1u << (lid & 31u));
+    barrier();
+    uint r = uint(bitCount(sHitW[w] & ((1u << (lid & 31u)) - 1u)));
+    total = 0u;
+    for (uint i = 0u; i < N / 32u; ++i) {
+        uint c = uint(bitCount(sHitW[i]));
+        if (i < w) r += c;
+        total += c;
+    }
     barrier();
     return r;
 }
@@ -82,12 +104,17 @@ uint stage(uint k, uint srcCount) {
 // order-preserving as it is >= 0).
 // The rect and depth come from the light's record (computed once per light by tile_lights.comp
 // with the same lightTileRect), so a test is a few integer compares.
-bool testStaged(uvec4 range, uint t, out bool visible, out uint impBits) {
-    uvec4 rec = sRec[gl_LocalInvocationID.x];
-    visible = rec.x != TL_RECORD_CULLED;
+bool testRecord(uvec4 rec, uvec4 range, uint t) {
     ivec4 r = recordTileRect(rec);
     bool hit = int(range.z) >= r.x && int(range.x) <= r.z && int(range.w) >= r.y && int(range.y) <= r.w;
     if (hit && uLevel != TL_LEVEL_COARSE) hit = depthBoundsPassD(uintBitsToFloat(rec.z), uintBitsToFloat(rec.w), t);
+    return hit;
+}
+
+bool testStaged(uvec4 range, uint t, out bool visible, out uint impBits) {
+    uvec4 rec = sRec[gl_LocalInvocationID.x];
+    visible = rec.x != TL_RECORD_CULLED;
+    bool hit = testRecord(rec, range, t);
     impBits = 0u;
     if (hit && uPass == TL_PASS_IMPORTANCE) {
         vec4 L = sLights[gl_LocalInvocationID.x];
@@ -132,9 +159,17 @@ void main() {
         offset = h.x;
         room = h.y;
     }
-    if (lid == 0u) sVisible = 0u;
+    if (lid == 0u) {
+        sVisible = 0u;
+        sTail = 0u;
+    }
     uint base = 0u;   // hits in earlier batches (uniform across the group)
-    for (uint b = 0u; b < lightCount; b += N) {
+    // Batches that write ids: until the list is full (count pass: none). Then only counting is
+    // left (drop: the dropped count; importance: the total that decides the selection below;
+    // fill: nothing), so the rest runs without staging or barriers.
+    uint b = 0u;
+    bool writing = uPass != TL_PASS_COUNT && room > 0u;
+    for (; writing && b < lightCount; b += N) {
         uint k = b + lid;
         uint id = stage(k, lightCount);
         bool hit = false, visible = false;
@@ -142,12 +177,23 @@ void main() {
         if (k < lightCount) hit = testStaged(range, t, visible, bits);
         if (visible && firstTile) atomicAdd(sVisible, 1u);   // shared memory only
         uint total;
-        uint incl = scanInclusive(hit ? 1u : 0u, total);
-        if (hit && uPass != TL_PASS_COUNT) {
-            uint pos = base + incl - 1u;
-            if (pos < room) tileIndices[offset + pos] = id;
-        }
+        uint rank = hitRank(hit, total);
+        if (hit && base + rank < room) tileIndices[offset + base + rank] = id;
         base += total;
+        writing = base < room;
+    }
+    if (uPass != TL_PASS_FILL && b < lightCount) {
+        uint hits = 0u, vis = 0u;
+        for (uint k = b + lid; k < lightCount; k += N) {
+            uvec4 rec = lightRecords[sourceId(k)];
+            vis += rec.x != TL_RECORD_CULLED ? 1u : 0u;
+            hits += testRecord(rec, range, t) ? 1u : 0u;
+        }
+        barrier();
+        if (hits != 0u) atomicAdd(sTail, hits);
+        if (firstTile && vis != 0u) atomicAdd(sVisible, vis);
+        barrier();
+        base += sTail;
     }
 
     if (uPass == TL_PASS_IMPORTANCE && base > uDepth) {

@@ -20,6 +20,7 @@
 #include "GlTestEnv.h"
 #include "ScreenBounds.h"
 #include "TileGrid.h"
+#include "TiledGpuRenderer.h"
 
 using namespace tl;
 
@@ -305,4 +306,50 @@ TEST(TiledGpu, StatsArriveDelayed) {
     EXPECT_DOUBLE_EQ(st.meanTileLights, l->meanCount());
     EXPECT_EQ(st.saturatedTiles, double(l->saturatedTiles()));
     EXPECT_EQ(st.droppedRefs, double(l->droppedRefs()));
+}
+
+// Overflow safety: 100k lights crowding the view at depth 8 (every tile hit by thousands). Both
+// GPU tilers, every policy they offer, one and two levels, with and without depth bounds: no
+// tile holds more than 8, the kept + dropped counts equal the CPU's, and a guard region after each
+// index list (opaque, transparent, coarse) is untouched.
+TEST(TiledGpu, OverflowWritesNothingPastTheLists) {
+    auto lights = test::roomLights(100000, 41, 0.8f, 2.5f, LightDistribution::Clusters);
+    struct Case { const char* renderer; const char* overflow; const char* depthBounds; uint32_t twoLevelAbove; };
+    const Case cases[] = {{"tiled-gpu", "drop", "off", 4096},        {"tiled-gpu", "drop", "off", 0xffffffffu},
+                          {"tiled-gpu", "importance", "off", 4096},  {"tiled-gpu", "unbounded", "off", 4096},
+                          {"tiled-gpu", "drop", "bitmask", 4096},    {"tiled-gpu-atomic", "drop", "off", 4096},
+                          {"tiled-gpu-atomic", "unbounded", "minmax", 4096}};
+    for (const Case& c : cases) {
+        Settings s = test::tilerSettings(c.renderer);
+        s.lights = int(lights.size());
+        s.tileDepth = 8;
+        s.overflow = c.overflow;
+        s.depthBounds = c.depthBounds;
+        test::TestLab room(s, true);
+        room.set(s, lights, nullptr);
+        auto* r = dynamic_cast<TiledGpuRenderer*>(&room.lab.renderer());
+        ASSERT_NE(r, nullptr);
+        r->setGuardWords(4096);
+        r->setTwoLevelThreshold(c.twoLevelAbove);
+        const std::string what = std::string(c.renderer) + " " + c.overflow + " depth bounds " + c.depthBounds +
+                                 (c.twoLevelAbove == 4096 ? " two levels" : " one level");
+        binning::TileLists gpu = room.renderLists();
+        EXPECT_TRUE(r->guardIntact()) << what << ": a list was written past its end";
+        uint64_t dropped = 0;
+        for (uint32_t t = 0; t < gpu.count.size(); ++t) {
+            if (std::string(c.overflow) != "unbounded") {
+                EXPECT_LE(gpu.count[t], 8u) << what << " tile " << t;
+            }
+            for (uint32_t id : gpu.list(t)) ASSERT_LT(id, lights.size()) << what;
+            dropped += gpu.dropped[t];
+        }
+        if (std::string(c.overflow) != "unbounded") {
+            EXPECT_GT(dropped, 100000u) << what << ": should saturate";
+        }
+        if (std::string(c.depthBounds) == "off") {
+            // Kept + dropped per tile = the CPU binner's (no depth bounds: the same candidates).
+            binning::TileLists cpu = test::cpuLists(room.lab, s);
+            expectAgree(compareLists(gpu, cpu, room.lab, s, false), what);
+        }
+    }
 }
