@@ -45,9 +45,13 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
       mScan("tile list prefix sum (unbounded)", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
       mClamp("tile counter clamp (atomic)", {{GL_COMPUTE_SHADER, "tiled/tile_clamp.comp"}}),
       mDepthSS("tile depth bounds", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
-      mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}) {
+      mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}),
+      mJoin("coarse tile headers (join the chunks)", {{GL_COMPUTE_SHADER, "tiled/tile_coarse_headers.comp"}}) {
     mShade.build();
-    if (mMode == Mode::Ordered) mLightsProg.build();
+    if (mMode == Mode::Ordered) {
+        mLightsProg.build();
+        mJoin.build();
+    }
     mCull.build();
     mScan.build();
     if (mMode == Mode::Atomic) mClamp.build();
@@ -64,6 +68,8 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     mCoarse.headerBytes = 16;
     mCoarse.indices = gl::makeBuffer(n + ": coarse tile light indices", 16, nullptr, 0);
     mCoarse.indexBytes = 16;
+    mCoarseTiles = gl::makeBuffer(n + ": coarse tile headers (joined chunks)", 16, nullptr, 0);
+    mCoarseTileBytes = 16;
     // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
     if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
 }
@@ -75,10 +81,10 @@ TiledGpuRenderer::~TiledGpuRenderer() {
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS};
+    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS, &mJoin};
     for (gl::Program* p : programs) {
         if (p == &mClamp && mMode != Mode::Atomic) continue;
-        if (p == &mLightsProg && mMode != Mode::Ordered) continue;
+        if ((p == &mLightsProg || p == &mJoin) && mMode != Mode::Ordered) continue;
         if (force) p->build();
         else r |= p->reloadIfChanged();
     }
@@ -89,7 +95,7 @@ std::string TiledGpuRenderer::shaderErrors() const {
     std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError() +
                     mDepthSS.lastError() + mDepthMS.lastError();
     if (mMode == Mode::Atomic) e += mClamp.lastError();
-    else e += mLightsProg.lastError();
+    else e += mLightsProg.lastError() + mJoin.lastError();
     return e;
 }
 
@@ -146,10 +152,12 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
         mCoarseX = divUp(mGrid.tilesX, TL_COARSE_FACTOR);
         mCoarseY = divUp(mGrid.tilesY, TL_COARSE_FACTOR);
         const uint32_t coarse = mCoarseX * mCoarseY;
+        mCoarseChunks = divUp(std::max<uint32_t>(ctx.lightCount, 1), TL_COARSE_CHUNK);
         // Most lights touch one or a few coarse tiles.
         const uint64_t cguess = std::min<uint64_t>(uint64_t(coarse) * ctx.lightCount,
                                                    std::max<uint64_t>(uint64_t(ctx.lightCount) * 4, 1u << 16));
-        configureSet(mCoarse, coarse, cguess, true, false, n + ": coarse tile");
+        configureSet(mCoarse, coarse * mCoarseChunks, cguess, true, false, n + ": coarse entry");
+        gl::growBuffer(mCoarseTiles, mCoarseTileBytes, size_t(coarse) * sizeof(GpuTileHeader), (n + ": coarse tile headers (joined chunks)").c_str());
     }
 }
 
@@ -161,7 +169,7 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, set.stats.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, set.counts.id());
     if (set.cursors) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_CURSORS, set.cursors.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarse.headers.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarseTiles.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarse.indices.id());
     if (mLightRecords) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHT_RECORDS, mLightRecords.id());
     gl::setUniform(program, "uBounds", mBounds);
@@ -170,8 +178,9 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     gl::setUniform(program, "uCapacity", set.capacity);
     gl::setUniform(program, "uDepthMode", depthMode);
     gl::setUniform(program, "uLevel", level);
-    gl::setUniform(program, "uScanTiles", level == TL_LEVEL_COARSE ? mCoarseX * mCoarseY : 0u);
+    gl::setUniform(program, "uScanTiles", level == TL_LEVEL_COARSE ? mCoarseX * mCoarseY * mCoarseChunks : 0u);
     gl::setUniform(program, "uCoarseGrid", mCoarseX, mCoarseY);
+    gl::setUniform(program, "uCoarseChunks", mCoarseChunks);
     glUseProgram(program);
 }
 
@@ -208,13 +217,19 @@ void TiledGpuRenderer::buildCoarse() {
     {
         gl::DebugGroup c("cull: coarse count");
         bindCullBuffers(p, TL_PASS_COUNT, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
-        glDispatchCompute(mCoarseX, mCoarseY, 1);
+        glDispatchCompute(mCoarseX * mCoarseY, mCoarseChunks, 1);
     }
     scanTiles(mCoarse, TL_LEVEL_COARSE);
     {
         gl::DebugGroup c("cull: coarse fill");
         bindCullBuffers(p, TL_PASS_FILL, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
-        glDispatchCompute(mCoarseX, mCoarseY, 1);
+        glDispatchCompute(mCoarseX * mCoarseY, mCoarseChunks, 1);
+    }
+    {
+        gl::DebugGroup c("coarse tile headers (join the chunks)");
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        bindCullBuffers(mJoin.id(), TL_PASS_COUNT, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
+        glDispatchCompute(divUp(mCoarseX * mCoarseY, 64), 1, 1);
     }
     // The coarse count pass counted the visible lights (coarse tile 0 sees all of them).
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
@@ -302,7 +317,7 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
     ctx.timers.tiling.begin(ctx.frameIndex);
     for (ListSet* s : {&mOpaque, &mTransparent, &mCoarse}) gl::clearBufferWords(s->stats.id(), 16);
-    bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered ? mLightsProg.valid() : mClamp.valid());
+    bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered ? mLightsProg.valid() && mJoin.valid() : mClamp.valid());
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
         if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx);
@@ -397,7 +412,7 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     cull(ctx);
     size_t bytes = mOpaque.headerBytes + mOpaque.indexBytes;
     if (mTransparentLists) bytes += mTransparent.headerBytes + mTransparent.indexBytes;
-    if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes;
+    if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes + mCoarse.countBytes + mCoarseTileBytes;
     if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepthBytes;
     ctx.stats.tileMemoryBytes = double(bytes);
     // The culling passes rebound the frame block and lights; shading needs them and the lists.
@@ -444,7 +459,7 @@ bool TiledGpuRenderer::guardIntact() const {
 uint32_t TiledGpuRenderer::coarseOverflowTiles() const {
     if (!mRendered || !mTwoLevel) return 0;
     std::vector<glm::uvec4> h(size_t(mCoarseX) * mCoarseY);
-    glGetNamedBufferSubData(mCoarse.headers.id(), 0, GLsizeiptr(h.size() * 16), h.data());
+    glGetNamedBufferSubData(mCoarseTiles.id(), 0, GLsizeiptr(h.size() * 16), h.data());
     return uint32_t(std::count_if(h.begin(), h.end(), [](const glm::uvec4& x) { return x.z != 0; }));
 }
 

@@ -36,8 +36,9 @@
 // Two levels (tiled-gpu only), used automatically when the frame has more than
 // twoLevelThreshold() lights (default TWO_LEVEL_THRESHOLD = 4096): lights are first culled
 // into unbounded lists of coarse tiles (TL_COARSE_FACTOR x TL_COARSE_FACTOR = 8 x 8 fine
-// tiles; count, scan, fill; no depth bounds), then each fine tile tests only its coarse
-// tile's list. The coarse lists are in ascending id and hold every light whose fine tile
+// tiles; count, scan, fill; no depth bounds; one workgroup per coarse tile and chunk of
+// TL_COARSE_CHUNK lights, the chunks joined by tile_coarse_headers.comp), then each fine tile
+// tests only its coarse tile's list. The coarse lists are in ascending id and hold every light whose fine tile
 // rect meets the coarse tile (the same rect maths), so the fine lists are identical to the
 // one-level ones (sets, order, dropped counts); a coarse tile whose list overflowed the
 // coarse capacity (grown from the delayed readback) tests all lights for that frame. The
@@ -136,7 +137,7 @@ private:
 
     Mode mMode;
     ScenePasses mPasses;
-    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS;
+    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS, mJoin;
     // Per-frame configuration (from Settings and the viewport).
     binning::TileGrid mGrid;
     uint32_t mBounds = 0;          // TL_BOUNDS_*
@@ -146,7 +147,11 @@ private:
     bool mTwoLevel = false;        // two-level culling this frame
     uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
     uint32_t mGuardWords = 0;
-    uint32_t mCoarseX = 1, mCoarseY = 1;
+    uint32_t mCoarseX = 1, mCoarseY = 1, mCoarseChunks = 1;
+    // Two levels: mCoarse holds one entry per (coarse tile, light chunk); mCoarseTiles the joined
+    // per-coarse-tile headers the fine tiles read (tile_coarse_headers.comp).
+    gl::Buffer mCoarseTiles;
+    size_t mCoarseTileBytes = 0;
     bool mUnbounded = false;
     bool mImportance = false;      // ordered mode only
     bool mWarnedImportance = false;

@@ -16,9 +16,13 @@
 // also pass depthBoundsPass() against tile_depth.comp's range / mask.
 // Two levels (uLevel, for many lights; see TiledGpuRenderer.h):
 //   TL_LEVEL_ONE     the workgroup's tile tests all lights
-//   TL_LEVEL_COARSE  the workgroup is a coarse tile (TL_COARSE_FACTOR^2 fine tiles), the
-//                    buffers bound are the coarse ones: count / fill (unbounded) of every light
-//                    whose fine tile rect meets the coarse tile's fine tiles; no depth bounds
+//   TL_LEVEL_COARSE  the workgroup is (coarse tile = TL_COARSE_FACTOR^2 fine tiles, chunk of
+//                    TL_COARSE_CHUNK lights), the buffers bound are the coarse entries': count /
+//                    fill (unbounded) of the chunk's lights whose fine tile rect meets the coarse
+//                    tile's fine tiles; no depth bounds. tile_coarse_headers.comp then joins a
+//                    coarse tile's chunks (consecutive after the scan) into its list header.
+//                    Chunks spread 1M lights over coarse tiles x 245 workgroups instead of one
+//                    workgroup per coarse tile looping over all of them.
 //   TL_LEVEL_FINE    the fine tile tests only its coarse tile's list (ascending ids, a superset
 //                    of its hits by construction), so its list is the one-level list exactly;
 //                    a coarse tile whose list overflowed its capacity falls back to all lights
@@ -84,8 +88,9 @@ uint hitRank(bool hit, out uint total) {
 
 // The lights this workgroup tests: all of them, or (TL_LEVEL_FINE) its coarse tile's list.
 uint gSrcOffset = 0u;
+uint gSrcBase = 0u;    // TL_LEVEL_COARSE: the first light id of this workgroup's chunk
 bool gFromList = false;
-uint sourceId(uint k) { return gFromList ? coarseIndices[gSrcOffset + k] : k; }
+uint sourceId(uint k) { return gFromList ? coarseIndices[gSrcOffset + k] : gSrcBase + k; }
 
 // Stages source entry k = b + lid (when it exists); uniform control flow only. Returns its id.
 uint stage(uint k, uint srcCount) {
@@ -132,17 +137,23 @@ void main() {
     uvec2 tile = gl_WorkGroupID.xy;
     uint t;
     uvec4 range;   // fine tiles x0, y0, x1, y1 this workgroup covers
+    uint lightCount = uFrame.counts.x;   // from here on: the number of source entries
+    bool firstTile;   // counts the visible lights: a workgroup that sees all lights (coarse: its chunk)
     if (uLevel == TL_LEVEL_COARSE) {
-        t = tile.y * uCoarseGrid.x + tile.x;
-        uvec2 f0 = tile * TL_COARSE_FACTOR;
+        // Workgroup (coarse tile c, chunk j): lights j*TL_COARSE_CHUNK.. into entry c * chunks + j,
+        // so the scan over entries lays each coarse tile's chunks out one after the other.
+        uint c = gl_WorkGroupID.x, j = gl_WorkGroupID.y;
+        t = c * uCoarseChunks + j;
+        uvec2 f0 = uvec2(c % uCoarseGrid.x, c / uCoarseGrid.x) * TL_COARSE_FACTOR;
         range = uvec4(f0, min(f0 + uvec2(TL_COARSE_FACTOR - 1u), uvec2(tilesX(), tilesY()) - 1u));
+        gSrcBase = j * TL_COARSE_CHUNK;
+        lightCount = min(TL_COARSE_CHUNK, lightCount - min(gSrcBase, lightCount));
+        firstTile = c == 0u;
     } else {
         t = tile.y * tilesX() + tile.x;
         range = uvec4(tile, tile);
+        firstTile = t == 0u && uLevel == TL_LEVEL_ONE;
     }
-    // Visible lights are counted by the first workgroup that sees all lights.
-    bool firstTile = t == 0u && uLevel != TL_LEVEL_FINE;
-    uint lightCount = uFrame.counts.x;   // from here on: the number of source entries
     if (uLevel == TL_LEVEL_FINE) {
         uvec4 ch = coarseHeaders[(tile.y / TL_COARSE_FACTOR) * uCoarseGrid.x + tile.x / TL_COARSE_FACTOR].data;
         if (ch.z == 0u) {   // complete coarse list (else: it overflowed, test all lights)
@@ -254,6 +265,9 @@ void main() {
         } else if (uPass == TL_PASS_COUNT) {
             tileCounts[t] = base;
         }
-        if (firstTile && uPass != TL_PASS_FILL) cullStats.x = sVisible;
+        if (firstTile && uPass != TL_PASS_FILL) {
+            if (uLevel == TL_LEVEL_COARSE) atomicAdd(cullStats.x, sVisible);   // one per chunk
+            else cullStats.x = sVisible;
+        }
     }
 }

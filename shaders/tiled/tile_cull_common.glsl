@@ -16,6 +16,7 @@ layout(location = 4) uniform uint uDepthMode; // TL_LOC_DEPTH_MODE: TL_DEPTHB_*
 layout(location = 5) uniform uint uLevel;     // TL_LOC_LEVEL: TL_LEVEL_* (ordered tiler)
 layout(location = 6) uniform uint uScanTiles; // TL_LOC_SCAN_TILES (0 = the frame's tiles)
 layout(location = 7) uniform uvec2 uCoarseGrid; // TL_LOC_COARSE_GRID
+layout(location = 10) uniform uint uCoarseChunks; // TL_LOC_COARSE_CHUNKS
 layout(location = 9) uniform uint uScanLimit; // TL_LOC_SCAN_LIMIT: tile_scan.comp keeps at most this per entry (0 = all)
 
 // Per tile uvec4(floatBits(zmin), floatBits(zmax), geometry mask, 0): view distances of the

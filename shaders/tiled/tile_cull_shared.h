@@ -22,6 +22,7 @@ TL_CONST uint TL_SCAN_GROUP_SIZE = 1024u;  // the single workgroup of the prefix
 TL_CONST uint TL_CLAMP_GROUP_SIZE = 256u;
 TL_CONST uint TL_DEPTH_GROUP_SIZE = 256u;  // threads per tile of the depth-bounds reduction
 TL_CONST uint TL_COARSE_FACTOR = 8u;       // two-level: a coarse tile is 8 x 8 fine tiles
+TL_CONST uint TL_COARSE_CHUNK = 4096u;     // two-level: lights per coarse workgroup (a chunk)
 TL_CONST uint TL_DEPTH_EMPTY = 0x7f7fffffu; // float bits of FLT_MAX: zmin of a tile without geometry
 
 // Uniform locations (explicit, set with glProgramUniform*).
@@ -33,6 +34,7 @@ TL_CONST int TL_LOC_DEPTH_MODE = 4;        // TL_DEPTHB_*
 TL_CONST int TL_LOC_LEVEL = 5;             // TL_LEVEL_* (ordered tiler)
 TL_CONST int TL_LOC_SCAN_TILES = 6;        // tile_scan.comp: tiles to scan (0 = the frame's grid)
 TL_CONST int TL_LOC_COARSE_GRID = 7;       // uvec2: coarse tiles in x and y
+TL_CONST int TL_LOC_COARSE_CHUNKS = 10;    // two-level: light chunks per coarse tile
 
 // Depth bounds modes of the cull shaders (uDepthMode).
 TL_CONST uint TL_DEPTHB_OFF = 0u;
