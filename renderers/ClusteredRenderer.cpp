@@ -37,8 +37,9 @@ ClusteredRenderer::ClusteredRenderer()
       mLightsProg("cluster light records (tile rect + slice range per light)", {{GL_COMPUTE_SHADER, "clustered/cluster_lights.comp"}}),
       mCull("cluster light assignment (one workgroup per tile)", {{GL_COMPUTE_SHADER, "clustered/cluster_cull.comp"}}),
       mScan("cluster list prefix sum", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
-      mSummaryProg("cluster per-tile summary", {{GL_COMPUTE_SHADER, "clustered/cluster_summary.comp"}}) {
-    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) p->build();
+      mSummaryProg("cluster per-tile summary", {{GL_COMPUTE_SHADER, "clustered/cluster_summary.comp"}}),
+      mJoin("cluster coarse tile headers (join the chunks)", {{GL_COMPUTE_SHADER, "tiled/tile_coarse_headers.comp"}}) {
+    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg, &mJoin}) p->build();
     mStats = gl::makeBuffer("clustered: cull stats (visible, total refs, coarse refs)", 16, nullptr, 0);
     mCoarseStats = gl::makeBuffer("clustered: coarse cull stats (visible, coarse refs)", 16, nullptr, 0);
     // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
@@ -52,7 +53,7 @@ ClusteredRenderer::~ClusteredRenderer() {
 
 bool ClusteredRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) {
+    for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg, &mJoin}) {
         if (force) p->build();
         else r |= p->reloadIfChanged();
     }
@@ -61,7 +62,8 @@ bool ClusteredRenderer::reloadShaders(bool force) {
 
 std::string ClusteredRenderer::shaderErrors() const {
     std::string e = mPasses.errors();
-    for (const gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg}) e += p->lastError();
+    for (const gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg, &mJoin})
+        e += p->lastError();
     return e;
 }
 
@@ -95,8 +97,11 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
         mCoarseX = divUp(tiles.tilesX, TL_COARSE_FACTOR);
         mCoarseY = divUp(tiles.tilesY, TL_COARSE_FACTOR);
         const uint32_t coarse = mCoarseX * mCoarseY;
-        gl::growBuffer(mCoarseHeaders, mCoarseHeaderBytes, size_t(coarse) * sizeof(GpuTileHeader), "clustered: coarse tile headers");
-        gl::growBuffer(mCoarseCounts, mCoarseCountBytes, size_t(coarse) * 4, "clustered: coarse tile counts");
+        mCoarseChunks = divUp(std::max<uint32_t>(ctx.lightCount, 1), TL_COARSE_CHUNK);
+        const size_t entries = size_t(coarse) * mCoarseChunks;
+        gl::growBuffer(mCoarseHeaders, mCoarseHeaderBytes, entries * sizeof(GpuTileHeader), "clustered: coarse entry headers");
+        gl::growBuffer(mCoarseCounts, mCoarseCountBytes, entries * 4, "clustered: coarse entry counts");
+        gl::growBuffer(mCoarseTiles, mCoarseTileBytes, size_t(coarse) * sizeof(GpuTileHeader), "clustered: coarse tile headers (joined chunks)");
         // Most lights meet one or a few coarse tiles; then grown from the delayed readback.
         uint64_t cwant = std::max<uint64_t>({uint64_t(ctx.lightCount) * 4, 1u << 16, mCoarseIndexBytes / 4,
                                              uint64_t(mWantCoarse) + mWantCoarse / 4});
@@ -112,8 +117,8 @@ void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass, uint32_t leve
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, coarse ? mCoarseIndices.id() : mIndices.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, coarse ? mCoarseStats.id() : mStats.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, coarse ? mCoarseCounts.id() : mCounts.id());
-    if (mTwoLevel && !coarse) {
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarseHeaders.id());
+    if (mTwoLevel) {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarseTiles.id());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarseIndices.id());
     }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CLUSTER_SLICES, mSlices.id());
@@ -127,7 +132,8 @@ void ClusteredRenderer::bindCompute(GLuint program, uint32_t pass, uint32_t leve
     gl::setUniform(program, "uSlices", mGrid.slices);
     gl::setUniform(program, "uLevel", level);
     gl::setUniform(program, "uCoarseGrid", mCoarseX, mCoarseY);
-    gl::setUniform(program, "uScanTiles", coarse ? mCoarseX * mCoarseY : mGrid.clusterCount());
+    gl::setUniform(program, "uCoarseChunks", mCoarseChunks);
+    gl::setUniform(program, "uScanTiles", coarse ? mCoarseX * mCoarseY * mCoarseChunks : mGrid.clusterCount());
     gl::setUniform(program, "uScanLimit", !coarse && mPolicy != binning::OverflowPolicy::Unbounded ? mDepth : 0u);
     glUseProgram(program);
 }
@@ -166,7 +172,7 @@ void ClusteredRenderer::occupancy(FrameContext& ctx) {
 
 void ClusteredRenderer::assignGpu(FrameContext& ctx) {
     gl::DebugGroup g("cluster light assignment (GPU: count, scan, fill)");
-    if (!mCull.valid() || !mScan.valid() || !mLightsProg.valid()) {
+    if (!mCull.valid() || !mScan.valid() || !mLightsProg.valid() || !mJoin.valid()) {
         gl::clearBufferWords(mHeaders.id(), size_t(mGrid.clusterCount()) * sizeof(GpuTileHeader));
         return;
     }
@@ -200,12 +206,13 @@ void ClusteredRenderer::assignGpu(FrameContext& ctx) {
 
 void ClusteredRenderer::buildCoarse() {
     gl::DebugGroup g("coarse lists (two levels: count, scan, fill)");
-    const uint32_t cx = mCoarseX, cy = mCoarseY;
+    const uint32_t coarse = mCoarseX * mCoarseY;
+    gl::clearBufferWords(mCoarseStats.id(), 16);   // the chunks add their visible lights
     {
         gl::DebugGroup c("cull: coarse count");
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
         bindCompute(mCull.id(), TL_PASS_COUNT, TL_LEVEL_COARSE);
-        glDispatchCompute(cx, cy, 1);
+        glDispatchCompute(coarse, mCoarseChunks, 1);
     }
     {
         gl::DebugGroup c("prefix sum over coarse tiles");
@@ -217,7 +224,13 @@ void ClusteredRenderer::buildCoarse() {
     {
         gl::DebugGroup c("cull: coarse fill");
         bindCompute(mCull.id(), TL_PASS_FILL, TL_LEVEL_COARSE);
-        glDispatchCompute(cx, cy, 1);
+        glDispatchCompute(coarse, mCoarseChunks, 1);
+    }
+    {
+        gl::DebugGroup c("coarse tile headers (join the chunks)");
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+        bindCompute(mJoin.id(), TL_PASS_COUNT, TL_LEVEL_COARSE);
+        glDispatchCompute(divUp(coarse, 64), 1, 1);
     }
     // Coarse tile 0 counted the visible lights; the coarse total goes along for the capacity.
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
@@ -339,7 +352,7 @@ void ClusteredRenderer::render(FrameContext& ctx) {
     ctx.timers.tiling.end();
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
     ctx.stats.tileMemoryBytes = double(mHeaderBytes + mIndexBytes + mOccBytes + mCountBytes + mSummaryBytes + mSliceBytes + mRecordBytes +
-                                       (mTwoLevel ? mCoarseHeaderBytes + mCoarseIndexBytes + mCoarseCountBytes : 0));
+                                       (mTwoLevel ? mCoarseHeaderBytes + mCoarseIndexBytes + mCoarseCountBytes + mCoarseTileBytes : 0));
     // Shading: frame block, lights, the cluster lists and the slice table.
     glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);

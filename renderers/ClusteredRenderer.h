@@ -24,7 +24,8 @@
 // Two levels (GPU builder, more than twoLevelThreshold() lights, default 4096, as tiled-gpu; the
 // environment variable TILELAB_TWO_LEVEL_THRESHOLD overrides it): cluster_cull.comp first builds
 // lists per coarse tile (TL_COARSE_FACTOR^2 tiles: lights whose rect meets it and whose slice range
-// meets a slice its tiles occupy; count, scan, fill), then each tile tests only its coarse tile's
+// meets a slice its tiles occupy; count, scan, fill; one workgroup per coarse tile and chunk of
+// 4096 lights, joined by tiled/tile_coarse_headers.comp), then each tile tests only its coarse tile's
 // list, so the cost no longer grows as tiles x lights; the lists are identical to one level's. A
 // coarse list past its capacity falls back to all lights; the capacity grows from the readback.
 // Stats: max/mean lights per cluster (mean over occupied clusters), saturated clusters, dropped
@@ -77,7 +78,7 @@ private:
     void collectReadback(FrameContext& ctx);
 
     ScenePasses mPasses;
-    gl::Program mShade, mOccSS, mOccMS, mMark, mLightsProg, mCull, mScan, mSummaryProg;
+    gl::Program mShade, mOccSS, mOccMS, mMark, mLightsProg, mCull, mScan, mSummaryProg, mJoin;
     binning::ClusterGrid mGrid;
     std::vector<float> mUploadedBoundary;   // what mSlices holds
     binning::OverflowPolicy mPolicy = binning::OverflowPolicy::Drop;
@@ -90,9 +91,11 @@ private:
     uint32_t mCapacity = 0, mWantCapacity = 0;
     // two levels
     bool mTwoLevel = false;
-    uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD, mCoarseX = 0, mCoarseY = 0, mCoarseCapacity = 0, mWantCoarse = 0;
-    gl::Buffer mCoarseHeaders, mCoarseIndices, mCoarseCounts, mCoarseStats;
-    size_t mCoarseHeaderBytes = 0, mCoarseIndexBytes = 0, mCoarseCountBytes = 0;
+    uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD, mCoarseX = 0, mCoarseY = 0, mCoarseChunks = 1, mCoarseCapacity = 0,
+             mWantCoarse = 0;
+    // per (coarse tile, chunk of TL_COARSE_CHUNK lights): headers, counts; per coarse tile: the joined headers
+    gl::Buffer mCoarseHeaders, mCoarseIndices, mCoarseCounts, mCoarseStats, mCoarseTiles;
+    size_t mCoarseHeaderBytes = 0, mCoarseIndexBytes = 0, mCoarseCountBytes = 0, mCoarseTileBytes = 0;
     std::array<Readback, READBACK_RING> mRing;
     int mRingNext = 0;
     // CPU builder

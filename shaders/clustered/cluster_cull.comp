@@ -18,8 +18,9 @@
 //                  (the CPU's rule), in ascending id
 // Two levels (uLevel, many lights; as tile_cull.comp):
 //   TL_LEVEL_ONE     each tile's workgroup tests every light's record
-//   TL_LEVEL_COARSE  the workgroup is a coarse tile (TL_COARSE_FACTOR^2 screen tiles); the buffers
-//                    bound at 1/2/5 are the coarse ones: count / fill of every light whose tile rect
+//   TL_LEVEL_COARSE  the workgroup is a coarse tile (TL_COARSE_FACTOR^2 screen tiles) and a chunk of
+//                    TL_COARSE_CHUNK lights; the buffers bound at 1/2/5 are the coarse entries':
+//                    count / fill of every light of the chunk whose tile rect
 //                    meets the coarse tile and whose slice range meets a slice occupied in one of its
 //                    tiles (a superset of every cluster hit below it), ascending ids
 //   TL_LEVEL_FINE    a tile tests only its coarse tile's list (bound at 7/8), so its lists are the
@@ -88,11 +89,13 @@ uint importanceIn(uint id, uvec2 tile, uint k) {
 
 // TL_LEVEL_COARSE: count (pass COUNT) or write (pass FILL, at the scanned offsets) the coarse
 // tile's candidate lights. Coarse tile 0 sees every light and counts the visible ones.
+// Workgroup (coarse tile c, chunk j of TL_COARSE_CHUNK lights) -> entry c * chunks + j; the scan
+// lays a coarse tile's chunks out one after the other and tile_coarse_headers.comp joins them.
 void coarseMain() {
     uint lid = gl_LocalInvocationID.x;
-    uvec2 ct = gl_WorkGroupID.xy;
-    uint t = ct.y * uCoarseGrid.x + ct.x;
-    uvec2 f0 = ct * TL_COARSE_FACTOR;
+    uint c = gl_WorkGroupID.x, j = gl_WorkGroupID.y;
+    uint t = c * uCoarseChunks + j;
+    uvec2 f0 = uvec2(c % uCoarseGrid.x, c / uCoarseGrid.x) * TL_COARSE_FACTOR;
     uvec2 f1 = min(f0 + uvec2(TL_COARSE_FACTOR - 1u), uvec2(tilesX(), tilesY()) - 1u);
     uvec2 span = f1 - f0 + 1u;
     if (lid < 2u) sOcc[lid] = 0u;
@@ -106,16 +109,17 @@ void coarseMain() {
     }
     barrier();
     uvec2 occ = uvec2(sOcc[0], sOcc[1]);
-    bool firstTile = t == 0u;
+    bool firstTile = c == 0u;   // counts the visible lights of its chunk
     uint offset = 0u, room = 0u;
     if (uPass == TL_PASS_FILL) {
         uvec4 h = clusterHeaders[t].data;
         offset = h.x;
         room = h.y;
     }
-    uint lightCount = uFrame.counts.x;
+    uint first = j * TL_COARSE_CHUNK;
+    uint lightCount = min(uFrame.counts.x, first + TL_COARSE_CHUNK);
     uint base = 0u;
-    for (uint b = 0u; b < lightCount; b += N) {
+    for (uint b = first; b < lightCount; b += N) {
         uint id = b + lid;
         bool hit = false;
         if (id < lightCount) {
@@ -132,7 +136,7 @@ void coarseMain() {
     }
     if (lid == 0u && uPass == TL_PASS_COUNT) {
         clusterCounts[t] = base;
-        if (firstTile) cullStats.x = sVisible;
+        if (firstTile) atomicAdd(cullStats.x, sVisible);
     }
 }
 
