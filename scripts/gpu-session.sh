@@ -6,6 +6,8 @@
 #      (MSAA, transparency), gpu-clustered.json (atrium + Sponza), the 10,000-frame soak
 #   2: thesis-appendix2.json (full grid, landscape + Sponza), scale.json, the CPU binning
 #      benchmark on the machine's cores, Sponza x every renderer, gpu-tile-sizes.json
+#   3: the tilers, 1M lights (tiled-gpu, clustered, tiled-deferred), clustered slice counts, scale,
+#      clustered vs 2D (a re-run after the culling changes of session 3)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -46,6 +48,17 @@ case "$STAGE" in
       SCENES=sponza LAYOUTS=compact timeout 150 scripts/gpu-bench.sh gpurun "$OUT/sponza" $SPONZA 20
     echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"; pack
     sweep 40 tile-sizes assets/sweeps/gpu-tile-sizes.json
+    ;;
+  3)   # after the session-3 culling changes: the tilers again, 1M lights with every renderer that takes
+       # them, clustered slice counts, scale, clustered vs 2D
+    sweep 90 tiling assets/sweeps/gpu-tiling.json
+    sweep 90 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
+      --sweep-axis tile_size=16,32 --sweep-axis light_radius=0.5
+    sweep 60 slices assets/sweeps/gpu-clustered.json --sweep-axis renderer=clustered --sweep-axis cluster_slices=16,24,32,48,64 \
+      --sweep-axis lights=1024,4096,16384 --sweep-axis depth_bounds=off --sweep-axis scene=atrium,$SPONZA
+    sweep 60 scale assets/sweeps/scale.json
+    sweep 60 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
