@@ -136,7 +136,7 @@ std::string writeTileDump(const std::string& path, const TileDumpInfo& info, con
     j["format"] = "tilelab-tiles/1";
     j["renderer"] = info.renderer;
     j["bounds"] = info.bounds;
-    j["overflow"] = info.overflow;
+    j["overflow"] = toString(L.policy);   // what the lists were built with (tiled-deferred: unbounded)
     j["viewport"] = {L.grid.width, L.grid.height};
     j["tile_size"] = L.grid.tileSize;
     j["tile_depth"] = L.depth;

@@ -124,6 +124,9 @@ std::string rendererNote(const Settings& s) {
         if (s.transparency) add("transparent surfaces cannot live in the G-buffer: drawn afterwards with forward shading over all lights (in shading time)");
         if (s.msaa > 1) add("MSAA: per-sample shading on edge pixels only, per pixel elsewhere");
     }
+    if (s.renderer == "tiled-deferred")
+        add("tiled-deferred: 16 px tiles, candidate lists from tiled-gpu's culling, unbounded (tile_size, tile_depth, overflow and "
+            "depth_bounds do not apply); the count overlay shows the candidates before the tile's depth-range test");
     if (s.renderer == "clustered") {
         add("clustered: 'per tile' stats are per cluster (mean over clusters holding geometry), saturated tiles = saturated clusters");
         if (s.clusterBuilder == "cpu") add("CPU builder: reads the occupancy back each frame (the CPU waits for the depth pre-pass)");

@@ -17,7 +17,8 @@ TiledDeferredRenderer::TiledDeferredRenderer()
 }
 
 bool TiledDeferredRenderer::reloadShaders(bool force) {
-    bool r = mGBuffer.reload(force);
+    bool r = mCandidates.reloadShaders(force);
+    r |= mGBuffer.reload(force);
     r |= mCullShade.reload(force);
     r |= mCullShadeMs.reload(force);
     return r;
@@ -25,7 +26,7 @@ bool TiledDeferredRenderer::reloadShaders(bool force) {
 
 std::string TiledDeferredRenderer::shaderErrors() const {
     std::string e = mNotice.empty() ? "" : mNotice + "\n";
-    return e + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error();
+    return e + mCandidates.shaderErrors() + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error();
 }
 
 void TiledDeferredRenderer::render(FrameContext& ctx) {
@@ -42,6 +43,19 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
     }
     mNotice.clear();
     mNoticePrinted = false;
+    {
+        // Candidate lists: tiled-gpu's culling on this renderer's own 16 px grid, unbounded.
+        Settings s = ctx.settings;
+        s.tileSize = int(TL_DEFERRED_TILE);
+        s.overflow = "unbounded";
+        s.depthBounds = "off";
+        FrameContext c{s, ctx.scene, ctx.targets, ctx.view, ctx.proj, ctx.eye, ctx.frameUbo, ctx.lightSsbo,
+                       ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers};
+        mCandidates.cullOnly(c);
+        // A capacity overflow only makes those tiles test all lights: the image loses nothing.
+        ctx.stats.droppedRefs = 0;
+        ctx.stats.saturatedTiles = 0;
+    }
     mGBuffer.ensure(ctx.targets);
     beginScenePasses(ctx);
     mGBuffer.geometryPass(ctx);
@@ -54,6 +68,10 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
             p.use();
             glProgramUniformMatrix4fv(p.id(), TL_LOC_INV_VIEW_PROJ, 1, GL_FALSE, &inv[0][0]);
             mGBuffer.bindTextures();
+            glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.tileHeaderBuffer());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.tileIndexBuffer());
             glBindImageTexture(TL_IMG_HDR, mGBuffer.hdrColor(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
             GLuint gx = (GLuint(ctx.targets.width()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
             GLuint gy = (GLuint(ctx.targets.height()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;

@@ -4,15 +4,20 @@
 // in how lights find their pixels: instead of rasterizing a volume per light (one blended
 // RGBA16F write per light and sample), one 16 x 16 workgroup per tile culls the lights against
 // the tile's frustum and min/max depth (from the G-buffer, in shared memory), shades each
-// sample once with all of its lights in fp32 and writes it once. Differs from tiled-cpu /
-// tiled-gpu in that no tile list outlives the pass (nothing to upload, store or overlay: it
-// reports no tile headers) and the cull uses the tile's real depth range.
+// sample once with all of its lights in fp32 and writes it once. The candidates per tile come
+// from tiled-gpu's culling (an inner TiledGpuRenderer, cullOnly: 16 px tiles, unbounded lists,
+// no depth bounds; one or two levels, so 1M lights cost coarse tiles x lights, not tiles x lights);
+// the compute pass then tests its tile's candidates against the tile's frustum and real depth range
+// (from the G-buffer) and shades. A tile whose candidate list ran past the list capacity (the
+// capacity grows from a delayed readback) tests all lights instead, so no light is ever lost.
 //   shaders/deferred/tiled_deferred.comp has the details; the tile size is fixed at 16 (the
-//   tile_size setting does not apply), lights are culled in batches so no tile ever drops one.
+//   tile_size and tile_depth settings do not apply); the count overlay and --dump-tiles show the
+//   candidate lists.
 //
-//   1. g-buffer                 timers.depth
-//   2. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image
-//   3. transparent              forward over ALL lights, blended (inside timers.shading)
+//   1. candidate lists          timers.tiling (tile_lights / tile_cull compute passes)
+//   2. g-buffer                 timers.depth
+//   3. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image
+//   4. transparent              forward over ALL lights, blended (inside timers.shading)
 // MSAA: the compute pass reads the multisample G-buffer per sample and writes the hdr colour
 // through image2DMS, shading once per pixel where all samples are equal and per sample
 // elsewhere. Where the driver cannot store to multisample images (GL_MAX_IMAGE_SAMPLES below
@@ -21,6 +26,7 @@
 #pragma once
 #include "GBuffer.h"
 #include "Renderer.h"
+#include "TiledGpuRenderer.h"
 
 namespace tl {
 
@@ -31,8 +37,13 @@ public:
     void render(FrameContext& ctx) override;
     bool reloadShaders(bool force) override;
     std::string shaderErrors() const override;
+    const binning::TileLists* tileLists() const override { return mCandidates.tileLists(); }
+    GLuint tileHeaderBuffer() const override { return mCandidates.tileHeaderBuffer(); }
+    GLuint tileIndexBuffer() const override { return mCandidates.tileIndexBuffer(); }
+    TiledGpuRenderer& candidates() { return mCandidates; }   // tests: thresholds, guards
 
 private:
+    TiledGpuRenderer mCandidates{TiledGpuRenderer::Mode::Ordered};
     GBuffer mGBuffer;
     LazyProgram mCullShade, mCullShadeMs;
     GLint mMaxImageSamples = 0;

@@ -114,6 +114,7 @@ void TiledGpuRenderer::configureSet(ListSet& set, uint32_t tiles, uint64_t guess
     }
     gl::growBuffer(set.indices, set.indexBytes, size_t(entries + mGuardWords) * 4, (what + " light indices").c_str());
     set.capacity = uint32_t(std::min<uint64_t>(set.indexBytes / 4 - mGuardWords, 0xffffffffu));
+    if (unbounded && mCapacityLimit) set.capacity = std::min(set.capacity, mCapacityLimit);
     if (mGuardWords) {   // test hook: a guard after the capacity, checked by guardIntact()
         const uint32_t g = GUARD_WORD;
         glClearNamedBufferSubData(set.indices.id(), GL_R32UI, GLintptr(set.capacity) * 4, GLsizeiptr(mGuardWords) * 4, GL_RED_INTEGER,

@@ -93,6 +93,9 @@ public:
     // says whether the last frame left them all untouched (a synchronous readback).
     static constexpr uint32_t GUARD_WORD = 0xdeadbeefu;
     void setGuardWords(uint32_t words) { mGuardWords = words; }
+    // Test hook: unbounded (and coarse) lists hold at most `entries` entries (0 = no limit), so
+    // tests can reach the capacity-overflow paths with few lights.
+    void setCapacityLimit(uint32_t entries) { mCapacityLimit = entries; }
     bool guardIntact() const;
     // Test hook (synchronous readback): coarse tiles of the last frame whose list overflowed
     // the coarse capacity (their fine tiles then tested all lights).
@@ -146,7 +149,7 @@ private:
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
     bool mTwoLevel = false;        // two-level culling this frame
     uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
-    uint32_t mGuardWords = 0;
+    uint32_t mGuardWords = 0, mCapacityLimit = 0;
     uint32_t mCoarseX = 1, mCoarseY = 1, mCoarseChunks = 1;
     // Two levels: mCoarse holds one entry per (coarse tile, light chunk); mCoarseTiles the joined
     // per-coarse-tile headers the fine tiles read (tile_coarse_headers.comp).

@@ -4,7 +4,9 @@
 //   1. each thread reads its pixel's G-buffer samples, rebuilds their Surfaces and folds their
 //      depths into the tile's min/max (shared memory atomics on the float bits: depths are in
 //      [0,1], so the unsigned order is the float order);
-//   2. lights go by in batches of 256: each thread tests one light — sphere vs the tile's
+//   2. the tile's candidates (tiled-gpu's unbounded list for this 16 px tile, ascending ids; all
+//      lights where that list ran past its capacity) go by in batches of 256: each thread tests one
+//      light — sphere vs the tile's
 //      frustum (the 4 side planes of its pixel rect + near/far, tl_sphereIntersectsPixelRect,
 //      conservative) and vs the tile's [min, max] view depth slab — and appends hits to a shared
 //      list; then every thread shades its samples with the batch's hits. Batches make the list
@@ -43,6 +45,9 @@ layout(binding = 0, rgba16f) uniform writeonly image2D uHdr;
 
 const uint N = 256u;            // threads per group = lights per batch
 const uint DEPTH_INIT = 0x7f800000u;   // +inf bits
+
+layout(std430, binding = 1) readonly buffer TileHeaderBlock { GpuTileHeader tileHeaders[]; };   // TL_SSBO_TILE_HEADERS
+layout(std430, binding = 2) readonly buffer TileIndexBlock { uint tileIndices[]; };              // TL_SSBO_TILE_INDICES
 
 shared uint sDepthMin;
 shared uint sDepthMax;
@@ -104,10 +109,13 @@ void main() {
     vec4 tileRect = tl_tilePixelRect(gl_WorkGroupID.x, gl_WorkGroupID.y, TL_DEFERRED_TILE, vp);
 
     // 2. Cull and shade, a batch of N lights at a time.
-    uint lightCount = tileHasGeometry ? uFrame.counts.x : 0u;
+    uvec4 h = tileHeaders[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x].data;
+    bool fromList = h.z == 0u;   // complete list (else: past the capacity, test all lights)
+    uint lightCount = !tileHasGeometry ? 0u : fromList ? h.y : uFrame.counts.x;
     for (uint b = 0u; b < lightCount; b += N) {
-        uint id = b + lid;
-        if (id < lightCount) {
+        uint k = b + lid;
+        if (k < lightCount) {
+            uint id = fromList ? tileIndices[h.x + k] : k;
             vec4 L = lights[id].posRadius;
             vec3 c = (uFrame.view * vec4(L.xyz, 1.0)).xyz;
             float r = L.w * (1.0 + 1e-4) + 1e-4;

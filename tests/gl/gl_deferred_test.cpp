@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "GlTestEnv.h"
+#include "TiledDeferredRenderer.h"
 
 using namespace tl;
 
@@ -125,4 +126,36 @@ TEST(Deferred, TiledDeferredMsaaRefusedWithoutImageSamples) {
     Frame f = render(s, true);
     EXPECT_NE(f.errors.find("cannot render MSAA " + std::to_string(msaa)), std::string::npos) << f.errors;
     EXPECT_EQ(litPixels(f.image), 0);
+}
+
+// tiled-deferred's candidate lists (tiled-gpu's culling) on every path: one level, two levels,
+// and lists past their capacity (those tiles test all lights): always the forward image.
+TEST(Deferred, TiledDeferredCandidatesOnEveryPathGiveForward) {
+    Settings s = base(true);
+    s.lights = 600;
+    s.renderer = "forward";
+    test::TestLab ref(s, true);
+    auto lights = test::roomLights(600, 17, 1.0f, 3.0f);
+    ref.lab.useLights(lights);
+    const std::vector<uint8_t> want = ref.renderImage();
+    s.renderer = "tiled-deferred";
+    test::TestLab t(s, true);
+    t.lab.useLights(lights);
+    auto* r = dynamic_cast<TiledDeferredRenderer*>(&t.lab.renderer());
+    ASSERT_NE(r, nullptr);
+    struct Case { const char* what; uint32_t twoLevelAbove, capacity; bool overflows; };
+    const Case cases[] = {{"one level", 0xffffffffu, 0, false}, {"two levels", 100, 0, false},
+                          {"one level, capacity 300", 0xffffffffu, 300, true}, {"two levels, capacity 300", 100, 300, true}};
+    for (const Case& c : cases) {
+        r->candidates().setTwoLevelThreshold(c.twoLevelAbove);
+        r->candidates().setCapacityLimit(c.capacity);
+        const std::vector<uint8_t> got = t.renderImage();
+        EXPECT_EQ(t.lab.shaderErrors(), "");
+        auto d = test::diffImages(want, got, 1);
+        EXPECT_EQ(d.differing, 0) << c.what << ": max diff " << d.maxDiff;
+        const binning::TileLists* l = r->tileLists();
+        ASSERT_NE(l, nullptr);
+        EXPECT_EQ(l->droppedRefs() > 0, c.overflows) << c.what;
+        EXPECT_EQ(r->candidates().usedTwoLevel(), c.twoLevelAbove == 100u) << c.what;
+    }
 }
