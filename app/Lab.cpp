@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -9,6 +10,7 @@
 #include "ProceduralScenes.h"
 #include "CpuBinner.h"
 #include "gpu_shared.h"
+#include "../shaders/deferred/deferred_shared.h"
 
 namespace tl {
 
@@ -165,10 +167,14 @@ void Lab::frame(double dt) {
     f.viewProj = proj * view;
     f.cameraPos = glm::vec4(mCamera.position, 1.0f);
     f.ambient = glm::vec4(glm::vec3(mSettings.ambient), mSettings.exposure);
-    f.viewport = glm::uvec4(mSettings.width, mSettings.height, mSettings.tileSize,
-                            (mSettings.width + mSettings.tileSize - 1) / mSettings.tileSize);
-    f.counts = glm::uvec4(uint32_t(mLights.size()), mSettings.tileDepth,
-                          (mSettings.height + mSettings.tileSize - 1) / mSettings.tileSize, 0);
+    // The tile grid the frame's lists use: tiled-deferred has its own fixed 16 px tiles and
+    // unbounded candidate lists (no cap: counts.y = ~0, the count overlay's "at the cap").
+    const bool tiledDeferred = mSettings.renderer == "tiled-deferred";
+    const int S = tiledDeferred ? int(gpu::TL_DEFERRED_TILE) : mSettings.tileSize;
+    const bool unboundedLists = tiledDeferred || mSettings.overflow == "unbounded";
+    f.viewport = glm::uvec4(mSettings.width, mSettings.height, S, (mSettings.width + S - 1) / S);
+    f.counts = glm::uvec4(uint32_t(mLights.size()), unboundedLists ? 0xffffffffu : uint32_t(mSettings.tileDepth),
+                          (mSettings.height + S - 1) / S, 0);
     f.clip = glm::vec4(mCamera.nearPlane, mCamera.farPlane, 0, 0);
     glNamedBufferSubData(mFrameUbo.id(), 0, sizeof f, &f);
 
@@ -182,7 +188,7 @@ void Lab::frame(double dt) {
     mRenderer->render(ctx);
     mTargets.resolveAndTonemap(mSettings.exposure);
     if (mSettings.overlay == "waste" && mRenderer->tileHeaderBuffer() && mRenderer->tileIndexBuffer()) {
-        uint32_t S = uint32_t(mSettings.tileSize);
+        const uint32_t S = f.viewport.z;
         auto [wasted, listed] = mTargets.computeWaste(mRenderer->tileHeaderBuffer(), mRenderer->tileIndexBuffer(), mLightBuffer.id(),
                                                       mFrameUbo.id(), glm::inverse(proj * view), (uint32_t(mSettings.width) + S - 1) / S,
                                                       (uint32_t(mSettings.height) + S - 1) / S);
@@ -191,6 +197,8 @@ void Lab::frame(double dt) {
     }
     if ((mSettings.overlay == "count" || mSettings.overlay == "saturation") && mRenderer->tileHeaderBuffer()) {
         float scale = float(mSettings.tileDepth);
+        // Unbounded lists: the colour scale is the fullest tile's count (from the delayed stats).
+        if (unboundedLists) scale = std::isfinite(stats.maxTileLights) && stats.maxTileLights > 0 ? float(stats.maxTileLights) : 64.0f;
         if (mSettings.overlay == "saturation") scale = 64.0f;
         mTargets.drawOverlay(mSettings.overlay, mRenderer->tileHeaderBuffer(), mFrameUbo.id(), mSettings.overlayOpacity, scale,
                              mSettings.tileGrid);

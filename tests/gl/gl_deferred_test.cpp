@@ -139,6 +139,9 @@ TEST(Deferred, TiledDeferredCandidatesOnEveryPathGiveForward) {
     ref.lab.useLights(lights);
     const std::vector<uint8_t> want = ref.renderImage();
     s.renderer = "tiled-deferred";
+    s.tileSize = 32;   // does not apply: tiled-deferred keeps its 16 px tiles (the frame block says so)
+    s.overflow = "drop";
+    s.tileDepth = 4;
     test::TestLab t(s, true);
     t.lab.useLights(lights);
     auto* r = dynamic_cast<TiledDeferredRenderer*>(&t.lab.renderer());
