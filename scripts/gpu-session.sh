@@ -49,16 +49,16 @@ case "$STAGE" in
     echo "sponza bench: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"; pack
     sweep 40 tile-sizes assets/sweeps/gpu-tile-sizes.json
     ;;
-  3)   # after the session-3 culling changes: the tilers again, 1M lights with every renderer that takes
-       # them, clustered slice counts, scale, clustered vs 2D
-    sweep 90 tiling assets/sweeps/gpu-tiling.json
-    sweep 90 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
-      --sweep-axis renderer=tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
+  3)   # after the session-3 culling changes: 1M lights with every renderer that takes them, the
+       # tilers again, clustered slice counts, clustered vs 2D, scale
+    sweep 50 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=tiled-deferred,tiled-gpu,clustered --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis tile_size=16,32 --sweep-axis light_radius=0.5
-    sweep 60 slices assets/sweeps/gpu-clustered.json --sweep-axis renderer=clustered --sweep-axis cluster_slices=16,24,32,48,64 \
+    sweep 60 tiling assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu,tiled-gpu-atomic
+    sweep 40 slices assets/sweeps/gpu-clustered.json --sweep-axis renderer=clustered --sweep-axis cluster_slices=16,24,32,48,64 \
       --sweep-axis lights=1024,4096,16384 --sweep-axis depth_bounds=off --sweep-axis scene=atrium,$SPONZA
-    sweep 60 scale assets/sweeps/scale.json
-    sweep 60 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
+    sweep 40 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
+    sweep 40 scale assets/sweeps/scale.json
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
