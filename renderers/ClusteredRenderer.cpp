@@ -46,11 +46,6 @@ ClusteredRenderer::ClusteredRenderer()
     if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
 }
 
-ClusteredRenderer::~ClusteredRenderer() {
-    for (Readback& r : mRing)
-        if (r.fence) glDeleteSync(r.fence);
-}
-
 bool ClusteredRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
     for (gl::Program* p : {&mShade, &mOccSS, &mOccMS, &mMark, &mLightsProg, &mCull, &mScan, &mSummaryProg, &mJoin}) {
@@ -287,51 +282,33 @@ void ClusteredRenderer::summarize() {
 }
 
 void ClusteredRenderer::queueReadback() {
-    Readback& r = mRing[mRingNext];
-    mRingNext = (mRingNext + 1) % READBACK_RING;
-    if (r.fence) { glDeleteSync(r.fence); r.fence = nullptr; }
     const uint32_t tiles = mGrid.tiles.tileCount();
-    const size_t bytes = 16 + size_t(tiles) * 16;
-    if (!r.buffer || r.bytes < bytes) {
-        r.buffer = gl::makeBuffer("clustered: stats readback slot", bytes, nullptr, GL_CLIENT_STORAGE_BIT);
-        r.bytes = bytes;
-    }
-    glCopyNamedBufferSubData(mStats.id(), r.buffer.id(), 0, 0, 16);
-    glCopyNamedBufferSubData(mSummary.id(), r.buffer.id(), 0, 16, GLsizeiptr(tiles) * 16);
-    r.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-    static const char fenceName[] = "clustered: stats readback fence";
-    glObjectPtrLabel(r.fence, GLsizei(sizeof(fenceName) - 1), fenceName);
-    r.tiles = tiles;
-    r.depth = mDepth;
-    r.unbounded = mPolicy == binning::OverflowPolicy::Unbounded;
+    const GLuint buf = mReadback.begin(16 + size_t(tiles) * 16, {tiles, 0, 0, 0});
+    glCopyNamedBufferSubData(mStats.id(), buf, 0, 0, 16);
+    glCopyNamedBufferSubData(mSummary.id(), buf, 0, 16, GLsizeiptr(tiles) * 16);
+    mReadback.end();
 }
 
 void ClusteredRenderer::collectReadback(FrameContext& ctx) {
-    for (int k = 0; k < READBACK_RING; ++k) {
-        Readback& r = mRing[(mRingNext + k) % READBACK_RING];
-        if (!r.fence) continue;
-        GLenum st = glClientWaitSync(r.fence, GL_SYNC_FLUSH_COMMANDS_BIT, 0);
-        if (st != GL_ALREADY_SIGNALED && st != GL_CONDITION_SATISFIED) break;
-        glDeleteSync(r.fence);
-        r.fence = nullptr;
-        std::vector<glm::uvec4> data(1 + r.tiles);
-        glGetNamedBufferSubData(r.buffer.id(), 0, GLsizeiptr(data.size() * 16), data.data());
+    mReadback.collect([&](const std::vector<uint32_t>& w, const gl::ReadbackRing::Tags& tag) {
+        const uint32_t tiles = tag[0];
+        const uint32_t* d = w.data() + 4;   // per tile uvec4(saturated clusters, max count, dropped, occupied)
         uint64_t dropped = 0, occupied = 0, saturated = 0;
         uint32_t maxCount = 0;
-        for (uint32_t t = 0; t < r.tiles; ++t) {
-            maxCount = std::max(maxCount, data[1 + t].y);
-            dropped += data[1 + t].z;
-            occupied += data[1 + t].w;
-            saturated += data[1 + t].x;
+        for (uint32_t t = 0; t < tiles; ++t) {
+            saturated += d[4 * t];
+            maxCount = std::max(maxCount, d[4 * t + 1]);
+            dropped += d[4 * t + 2];
+            occupied += d[4 * t + 3];
         }
-        ctx.stats.visibleLights = double(data[0].x);
+        ctx.stats.visibleLights = double(w[0]);
         ctx.stats.maxTileLights = double(maxCount);
-        ctx.stats.meanTileLights = occupied ? double(data[0].y) / double(occupied) : 0.0;
+        ctx.stats.meanTileLights = occupied ? double(w[1]) / double(occupied) : 0.0;
         ctx.stats.droppedRefs = double(dropped);
         ctx.stats.saturatedTiles = double(saturated);
-        mWantCapacity = std::max(mWantCapacity, data[0].y);
-        mWantCoarse = std::max(mWantCoarse, data[0].z);
-    }
+        mWantCapacity = std::max(mWantCapacity, w[1]);
+        mWantCoarse = std::max(mWantCoarse, w[2]);
+    });
 }
 
 void ClusteredRenderer::render(FrameContext& ctx) {

@@ -42,7 +42,6 @@ namespace tl {
 class ClusteredRenderer final : public Renderer {
 public:
     ClusteredRenderer();
-    ~ClusteredRenderer() override;
     const char* name() const override { return "clustered"; }
     void render(FrameContext& ctx) override;
     bool reloadShaders(bool force) override;
@@ -58,14 +57,7 @@ public:
     bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
 
 private:
-    struct Readback {
-        gl::Buffer buffer;
-        size_t bytes = 0;
-        GLsync fence = nullptr;
-        uint32_t tiles = 0, clusters = 0, depth = 0;
-        bool unbounded = false;
-    };
-    static constexpr int READBACK_RING = 4;
+    // Readback slot: [stats uvec4][per-tile summary uvec4 x tiles]; tags (tiles).
 
     void configure(FrameContext& ctx);
     void occupancy(FrameContext& ctx);
@@ -96,8 +88,7 @@ private:
     // per (coarse tile, chunk of TL_COARSE_CHUNK lights): headers, counts; per coarse tile: the joined headers
     gl::Buffer mCoarseHeaders, mCoarseIndices, mCoarseCounts, mCoarseStats, mCoarseTiles;
     size_t mCoarseHeaderBytes = 0, mCoarseIndexBytes = 0, mCoarseCountBytes = 0, mCoarseTileBytes = 0;
-    std::array<Readback, READBACK_RING> mRing;
-    int mRingNext = 0;
+    gl::ReadbackRing mReadback{"clustered: stats readback"};
     // CPU builder
     std::vector<uint64_t> mOccHost;
     std::vector<gpu::GpuTileHeader> mHeaderData;

@@ -74,10 +74,7 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
 }
 
-TiledGpuRenderer::~TiledGpuRenderer() {
-    for (Readback& r : mRing)
-        if (r.fence) glDeleteSync(r.fence);
-}
+TiledGpuRenderer::~TiledGpuRenderer() = default;
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
@@ -347,60 +344,42 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
 
 void TiledGpuRenderer::queueReadback() {
     gl::DebugGroup g("copy tile headers for stats readback");
-    Readback& r = mRing[mRingNext];
-    mRingNext = (mRingNext + 1) % READBACK_RING;
-    if (r.fence) { glDeleteSync(r.fence); r.fence = nullptr; }   // never collected: too slow, skip it
     const uint32_t tiles = mGrid.tileCount();
-    const size_t bytes = READBACK_STATS + size_t(tiles) * sizeof(GpuTileHeader);
-    if (!r.buffer || r.bytes < bytes) {
-        r.buffer = gl::makeBuffer(std::string(name()) + ": stats readback slot", bytes, nullptr, GL_CLIENT_STORAGE_BIT);
-        r.bytes = bytes;
-    }
-    glCopyNamedBufferSubData(mOpaque.stats.id(), r.buffer.id(), 0, 0, 16);
-    glCopyNamedBufferSubData(mCoarse.stats.id(), r.buffer.id(), 0, 16, 16);
-    glCopyNamedBufferSubData(mTransparent.stats.id(), r.buffer.id(), 0, 32, 16);
-    glCopyNamedBufferSubData(mOpaque.headers.id(), r.buffer.id(), 0, READBACK_STATS, GLsizeiptr(tiles * sizeof(GpuTileHeader)));
-    r.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-    const std::string fenceName = std::string(name()) + ": stats readback fence";
-    glObjectPtrLabel(r.fence, GLsizei(fenceName.size()), fenceName.c_str());
-    r.tiles = tiles;
-    r.depth = mDepth;
-    r.unbounded = mUnbounded;
+    const GLuint buf = mReadback.begin(READBACK_STATS + size_t(tiles) * sizeof(GpuTileHeader), {tiles, mDepth, mUnbounded ? 1u : 0u, 0});
+    glCopyNamedBufferSubData(mOpaque.stats.id(), buf, 0, 0, 16);
+    glCopyNamedBufferSubData(mCoarse.stats.id(), buf, 0, 16, 16);
+    glCopyNamedBufferSubData(mTransparent.stats.id(), buf, 0, 32, 16);
+    glCopyNamedBufferSubData(mOpaque.headers.id(), buf, 0, READBACK_STATS, GLsizeiptr(tiles * sizeof(GpuTileHeader)));
+    mReadback.end();
 }
 
 void TiledGpuRenderer::collectReadback(FrameContext& ctx) {
-    // Oldest first; stop at the first copy the GPU has not finished (never wait).
-    for (int k = 0; k < READBACK_RING; ++k) {
-        Readback& r = mRing[(mRingNext + k) % READBACK_RING];
-        if (!r.fence) continue;
-        GLenum st = glClientWaitSync(r.fence, GL_SYNC_FLUSH_COMMANDS_BIT, 0);
-        if (st != GL_ALREADY_SIGNALED && st != GL_CONDITION_SATISFIED) break;
-        glDeleteSync(r.fence);
-        r.fence = nullptr;
-        constexpr size_t S = READBACK_STATS / 16;
-        std::vector<glm::uvec4> data(S + r.tiles);
-        glGetNamedBufferSubData(r.buffer.id(), 0, GLsizeiptr(data.size() * 16), data.data());
+    // Oldest first; stops at the first copy the GPU has not finished (never waits).
+    mReadback.collect([&](const std::vector<uint32_t>& w, const gl::ReadbackRing::Tags& tag) {
+        const uint32_t tiles = tag[0], depth = tag[1];
+        const bool unbounded = tag[2] != 0;
+        const uint32_t* h = w.data() + READBACK_STATS / 4;   // uvec4 per tile
         uint64_t sum = 0, dropped = 0;
         uint32_t maxCount = 0, saturated = 0;
-        for (uint32_t t = 0; t < r.tiles; ++t) {
-            const glm::uvec4 h = data[S + t];
-            sum += h.y;
-            dropped += h.z;
-            maxCount = std::max(maxCount, h.y);
-            if (!r.unbounded && h.y >= r.depth) ++saturated;
+        for (uint32_t t = 0; t < tiles; ++t) {
+            const uint32_t count = h[4 * t + 1];
+            sum += count;
+            dropped += h[4 * t + 2];
+            maxCount = std::max(maxCount, count);
+            if (!unbounded && count >= depth) ++saturated;
         }
-        ctx.stats.visibleLights = double(data[0].x);
+        ctx.stats.visibleLights = double(w[0]);
         ctx.stats.maxTileLights = double(maxCount);
-        ctx.stats.meanTileLights = r.tiles ? double(sum) / r.tiles : 0.0;
+        ctx.stats.meanTileLights = tiles ? double(sum) / tiles : 0.0;
         ctx.stats.saturatedTiles = double(saturated);
         ctx.stats.droppedRefs = double(dropped);
         // Totals (unclamped) written by the scans: capacity growth of each unbounded set.
-        mCoarse.wantCapacity = std::max(mCoarse.wantCapacity, data[1].y);
-        if (r.unbounded) {
-            mOpaque.wantCapacity = std::max(mOpaque.wantCapacity, data[0].y);
-            mTransparent.wantCapacity = std::max(mTransparent.wantCapacity, data[2].y);
+        mCoarse.wantCapacity = std::max(mCoarse.wantCapacity, w[4 + 1]);
+        if (unbounded) {
+            mOpaque.wantCapacity = std::max(mOpaque.wantCapacity, w[1]);
+            mTransparent.wantCapacity = std::max(mTransparent.wantCapacity, w[8 + 1]);
         }
-    }
+    });
 }
 
 void TiledGpuRenderer::render(FrameContext& ctx) {

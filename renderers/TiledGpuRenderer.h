@@ -114,15 +114,8 @@ private:
         uint32_t capacity = 0;       // index list capacity in entries (the guard words excluded)
         uint32_t wantCapacity = 0;   // from the readback: the largest total seen
     };
-    // One ring slot: [stats uvec4 of opaque, coarse, transparent][headers of `tiles` tiles].
-    struct Readback {
-        gl::Buffer buffer;
-        size_t bytes = 0;
-        GLsync fence = nullptr;
-        uint32_t tiles = 0, depth = 0;
-        bool unbounded = false;
-    };
-    static constexpr int READBACK_RING = 4;
+    // One readback slot: [stats uvec4 of opaque, coarse, transparent][headers of `tiles` tiles];
+    // tags (tiles, depth, unbounded).
     static constexpr size_t READBACK_STATS = 3 * 16;
 
     void configure(FrameContext& ctx);
@@ -164,8 +157,7 @@ private:
     size_t mLightRecordBytes = 0;
     gl::Buffer mTileDepth;         // per tile uvec4(zmin bits, zmax bits, mask, 0)
     size_t mTileDepthBytes = 0;
-    std::array<Readback, READBACK_RING> mRing;
-    int mRingNext = 0;
+    gl::ReadbackRing mReadback{std::string(name()) + ": stats readback"};
     bool mRendered = false;
     // tileLists() cache.
     mutable binning::TileLists mLists;

@@ -181,4 +181,46 @@ bool GpuTimer::poll(Slot& s, double& ms) {
     return true;
 }
 
+ReadbackRing::~ReadbackRing() {
+    for (Slot& s : mSlots)
+        if (s.fence) glDeleteSync(s.fence);
+}
+
+GLuint ReadbackRing::begin(size_t bytes, const Tags& tags) {
+    mOpen = mNext;
+    mNext = (mNext + 1) % SLOTS;
+    Slot& s = mSlots[mOpen];
+    if (s.fence) { glDeleteSync(s.fence); s.fence = nullptr; }   // never collected: too slow, skip it
+    if (!s.buffer || s.bytes < bytes) {
+        s.buffer = makeBuffer(mName + " slot", bytes, nullptr, GL_CLIENT_STORAGE_BIT);
+        s.bytes = bytes;
+    }
+    s.used = bytes;
+    s.tags = tags;
+    return s.buffer.id();
+}
+
+void ReadbackRing::end() {
+    if (mOpen < 0) return;
+    Slot& s = mSlots[mOpen];
+    s.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    const std::string n = mName + " fence";
+    glObjectPtrLabel(s.fence, GLsizei(n.size()), n.c_str());
+    mOpen = -1;
+}
+
+bool ReadbackRing::finished(Slot& s) {
+    GLenum st = glClientWaitSync(s.fence, GL_SYNC_FLUSH_COMMANDS_BIT, 0);
+    if (st != GL_ALREADY_SIGNALED && st != GL_CONDITION_SATISFIED) return false;
+    glDeleteSync(s.fence);
+    s.fence = nullptr;
+    return true;
+}
+
+std::vector<uint32_t> ReadbackRing::read(const Slot& s) const {
+    std::vector<uint32_t> words(s.used / 4);
+    glGetNamedBufferSubData(s.buffer.id(), 0, GLsizeiptr(words.size() * 4), words.data());
+    return words;
+}
+
 }  // namespace tl::gl

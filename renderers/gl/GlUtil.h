@@ -91,6 +91,40 @@ private:
     size_t mCapacity = 0;
 };
 
+// Delayed GPU -> CPU readback without stalls: a ring of small client-storage buffers, each filled
+// by GPU copies and fenced. begin(bytes, tags) returns the next slot's buffer to copy into (a slot
+// whose fence never signalled is dropped: it was too slow), end() fences it; collect(fn) reads the
+// finished slots oldest first and calls fn(words, tags), stopping at the first unfinished one.
+// `tags` carry what the consumer needs to interpret the slot (tile count, depth, ...).
+class ReadbackRing {
+public:
+    static constexpr int SLOTS = 4;
+    using Tags = std::array<uint32_t, 4>;
+    explicit ReadbackRing(std::string name) : mName(std::move(name)) {}
+    ~ReadbackRing();
+    ReadbackRing(const ReadbackRing&) = delete;
+    ReadbackRing& operator=(const ReadbackRing&) = delete;
+    GLuint begin(size_t bytes, const Tags& tags);
+    void end();
+    template <class F>
+    void collect(F&& fn) {
+        for (int k = 0; k < SLOTS; ++k) {
+            Slot& s = mSlots[(mNext + k) % SLOTS];
+            if (!s.fence) continue;
+            if (!finished(s)) break;
+            fn(read(s), s.tags);
+        }
+    }
+
+private:
+    struct Slot { Buffer buffer; size_t bytes = 0, used = 0; GLsync fence = nullptr; Tags tags{}; };
+    static bool finished(Slot& s);   // deletes the fence when it has signalled
+    std::vector<uint32_t> read(const Slot& s) const;
+    std::string mName;
+    std::array<Slot, SLOTS> mSlots;
+    int mNext = 0, mOpen = -1;
+};
+
 // GPU timer: a ring of timestamp-query pairs per named pass, read back a few frames
 // late (never waits on the GPU). begin()/end() bracket a pass; latestMs() is the last
 // finished measurement, NaN until one arrives.
