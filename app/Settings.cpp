@@ -51,7 +51,7 @@ std::vector<SettingsField> makeFields() {
         F("exposure", exposure, "Quality", "Exposure before tone mapping", 0.01, 100),
         F("ambient", ambient, "Quality", "Ambient light level", 0, 1),
         F("frames", frames, "Run", "Frames to render (headless; window: 0 = until closed)", 0, 100000000),
-        F("overlay", overlay, "Overlay", "Heatmap over the image: lights per tile (black 0, ramp to the tile depth, magenta at the cap, white over it) or dropped lights per tile, or the per-pixel error against the forward image of the same frame (rendered on demand; its cost is error_ms)",
+        F("overlay", overlay, "Overlay", "Heatmap over the image: lights per tile (black 0, ramp to the tile depth or, for unbounded lists, the fullest tile; magenta at the cap, white over it) or dropped lights per tile, or the per-pixel error against the forward image of the same frame (rendered on demand; its cost is error_ms)",
           0, 0, {"none", "count", "saturation", "error", "waste"}),
         F("overlay_opacity", overlayOpacity, "Overlay", "Opacity of the overlay", 0, 1),
         F("tile_grid", tileGrid, "Overlay", "Draw tile borders with the overlay", 0, 1),

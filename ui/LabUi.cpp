@@ -279,7 +279,7 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
             }
             if (std::string(g) == "Overlay") {
                 ImGui::TextColored(ImVec4(0, 0, 0, 1), "\xe2\x96\xa0");  // not all fonts have it; legend text follows
-                ImGui::SameLine(); ImGui::TextUnformatted("count: black = 0 lights, dark blue -> yellow = up to the tile depth,");
+                ImGui::SameLine(); ImGui::TextUnformatted("count: black = 0 lights, dark blue -> yellow = up to the tile depth (unbounded lists: the fullest tile),");
                 ImGui::TextColored(ImVec4(1, 0, 1, 1), "magenta = exactly at the cap"); ImGui::SameLine();
                 ImGui::TextUnformatted(", white = over the cap (dropped)");
                 ImGui::TextColored(ImVec4(1, 0.6f, 0.1f, 1), "saturation: yellow 1 dropped -> red 64+ dropped");
