@@ -41,6 +41,7 @@ std::vector<SettingsField> makeFields() {
           {"texture3d", "compact"}, false, true),
         F("tile_memory_budget_mb", tileMemoryBudgetMb, "Tiling", "Refuse tile lists larger than this (MiB): tiles x depth x 4 bytes", 1, 1 << 20),
         F("cluster_slices", clusterSlices, "Clustered", "clustered: depth slices per screen tile, spaced exponentially from the near to the far plane", 1, 64, {}, false, true),
+        F("cluster_near", clusterNear, "Clustered", "clustered: view distance where the first depth slice ends (m); the other slices are exponential from there to the far plane, so they are finer where the geometry is (0 = all slices exponential from the near plane)", 0, 100000, {}, false, true),
         F("cluster_builder", clusterBuilder, "Clustered", "clustered: who assigns lights to clusters: compute shader, or the CPU core (reads the occupancy back: a stall)", 0, 0, {"gpu", "cpu"}, false, true),
         F("cpu_threads", cpuThreads, "Tiling", "Threads of the fast CPU tiler (0 = all cores)", 0, 256),
         F("width", width, "Quality", "Render width in pixels", 16, 16384, {}, false, true),
@@ -125,8 +126,8 @@ std::string rendererNote(const Settings& s) {
         if (s.msaa > 1) add("MSAA: per-sample shading on edge pixels only, per pixel elsewhere");
     }
     if (s.renderer == "tiled-deferred")
-        add("tiled-deferred: 16 px tiles, candidate lists from tiled-gpu's culling, unbounded (tile_size, tile_depth, overflow and "
-            "depth_bounds do not apply); the count overlay shows the candidates before the tile's depth-range test");
+        add("tiled-deferred: 16 px tiles, candidate lists from tiled-gpu's culling, unbounded, exact sphere bounds (tile_size, "
+            "tile_depth, overflow, bounds and depth_bounds do not apply); the count overlay shows the candidates before the tile's depth-range test");
     if (s.renderer == "clustered") {
         add("clustered: 'per tile' stats are per cluster (mean over clusters holding geometry), saturated tiles = saturated clusters");
         if (s.clusterBuilder == "cpu") add("CPU builder: reads the occupancy back each frame (the CPU waits for the depth pre-pass)");

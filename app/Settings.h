@@ -41,6 +41,7 @@ struct Settings {
     int tileMemoryBudgetMb = 2048;           // fixed-depth tile lists larger than this are refused
     // Clustered
     int clusterSlices = 24;                  // depth slices, exponential from near to far
+    float clusterNear = 0.0f;                // far edge of the first slice (m); 0 = plain exponential
     std::string clusterBuilder = "gpu";      // gpu (compute) | cpu (binning::binClusters)
     // Quality
     int width = 1280;

@@ -476,7 +476,8 @@ std::string measurementKey(const Settings& s) {
     const Settings d;
     c.vsync = d.vsync;
     c.frames = d.frames;
-    const bool noTiles = s.renderer == "forward" || s.renderer == "deferred";
+    // tiled-deferred fixes its own tiling (16 px, unbounded, sphere bounds, no depth bounds).
+    const bool noTiles = s.renderer == "forward" || s.renderer == "deferred" || s.renderer == "tiled-deferred";
     for (const SettingsField& f : settingsFields()) {
         const std::string key = f.key, g = f.group;
         bool ignored = (noTiles && g == "Tiling") || (s.renderer != "clustered" && g == "Clustered") ||

@@ -66,7 +66,7 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
     const Settings& s = ctx.settings;
     binning::TileGrid tiles = binning::TileGrid::make(uint32_t(ctx.targets.width()), uint32_t(ctx.targets.height()), uint32_t(s.tileSize));
     glm::vec2 nf = tl_projNearFar(ctx.proj);
-    mGrid = binning::ClusterGrid::make(tiles, uint32_t(s.clusterSlices), nf.x, nf.y);
+    mGrid = binning::ClusterGrid::make(tiles, uint32_t(s.clusterSlices), nf.x, nf.y, s.clusterNear);
     mBounds = uint32_t(binning::parseBoundsMethod(s.bounds).value_or(binning::BoundsMethod::Sphere));
     mPolicy = binning::parseOverflowPolicy(s.overflow).value_or(binning::OverflowPolicy::Drop);
     mDepth = uint32_t(std::max(1, s.tileDepth));

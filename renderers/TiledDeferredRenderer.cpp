@@ -49,6 +49,7 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
         s.tileSize = int(TL_DEFERRED_TILE);
         s.overflow = "unbounded";
         s.depthBounds = "off";
+        s.bounds = "sphere";   // conservative: the naive corner method would lose lights at the near plane
         FrameContext c{s, ctx.scene, ctx.targets, ctx.view, ctx.proj, ctx.eye, ctx.frameUbo, ctx.lightSsbo,
                        ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers};
         mCandidates.cullOnly(c);

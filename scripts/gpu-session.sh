@@ -55,7 +55,7 @@ case "$STAGE" in
       --sweep-axis renderer=tiled-deferred,tiled-gpu,clustered --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis tile_size=16,32 --sweep-axis light_radius=0.5
     sweep 60 tiling assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu,tiled-gpu-atomic
-    sweep 40 slices assets/sweeps/gpu-clustered.json --sweep-axis renderer=clustered --sweep-axis cluster_slices=16,24,32,48,64 \
+    sweep 40 slices assets/sweeps/gpu-clustered.json --sweep-axis renderer=clustered --sweep-axis cluster_slices=16,24,32,48,64 --sweep-axis cluster_near=0,2,4 \
       --sweep-axis lights=1024,4096,16384 --sweep-axis depth_bounds=off --sweep-axis scene=atrium,$SPONZA
     sweep 40 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
     sweep 40 scale assets/sweeps/scale.json

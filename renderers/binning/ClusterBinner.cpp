@@ -8,21 +8,24 @@
 
 namespace tl::binning {
 
-ClusterGrid ClusterGrid::make(const TileGrid& tiles, uint32_t slices, float nearZ, float farZ) {
+ClusterGrid ClusterGrid::make(const TileGrid& tiles, uint32_t slices, float nearZ, float farZ, float firstNear) {
     ClusterGrid g;
     g.tiles = tiles;
     g.slices = std::clamp<uint32_t>(slices, 1, gpu::TL_MAX_CLUSTER_SLICES);
     g.nearZ = nearZ;
     g.farZ = std::max(farZ, nearZ * 1.0001f);
+    const float plain = g.nearZ * std::pow(g.farZ / g.nearZ, 1.0f / float(g.slices));
+    g.firstZ = firstNear > 0.0f && g.slices > 1 ? std::clamp(firstNear, g.nearZ * 1.0001f, g.farZ * 0.9999f) : plain;
     g.boundary.resize(g.slices + 1);
-    for (uint32_t k = 0; k <= g.slices; ++k) g.boundary[k] = gpu::tl_clusterSliceBoundary(k, g.slices, g.nearZ, g.farZ);
+    for (uint32_t k = 0; k <= g.slices; ++k) g.boundary[k] = gpu::tl_clusterSliceBoundary(k, g.slices, g.nearZ, g.firstZ, g.farZ);
     return g;
 }
 
 uint32_t ClusterGrid::sliceOf(float d) const {
-    // The same steps as clusterSliceOf() in shaders/clustered/cluster_common.glsl.
-    if (!(d >= boundary[1])) return 0;   // also NaN
-    float guess = std::floor(std::log(d / nearZ) / std::log(farZ / nearZ) * float(slices));
+    // The same steps as clusterSliceOf() in shaders/clustered/cluster_common.glsl: a log() guess
+    // from the table's own ends, then fixed up by comparisons with the table.
+    if (slices <= 1 || !(d >= boundary[1])) return 0;   // also NaN
+    float guess = 1.0f + std::floor(std::log(d / boundary[1]) / std::log(boundary[slices] / boundary[1]) * float(slices - 1));
     uint32_t k = uint32_t(std::clamp(guess, 0.0f, float(slices - 1)));
     while (k + 1 < slices && d >= boundary[k + 1]) ++k;
     while (k > 0 && d < boundary[k]) --k;

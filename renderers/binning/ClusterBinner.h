@@ -33,10 +33,11 @@ namespace tl::binning {
 struct ClusterGrid {
     TileGrid tiles;
     uint32_t slices = 24;
-    float nearZ = 0.1f, farZ = 100.0f;
+    float nearZ = 0.1f, firstZ = 0.0f, farZ = 100.0f;   // firstZ: far edge of slice 0 (cluster_shared.h)
     std::vector<float> boundary;   // slices + 1 view distances: boundary[k] = near edge of slice k
 
-    static ClusterGrid make(const TileGrid& tiles, uint32_t slices, float nearZ, float farZ);
+    // firstNear > 0: slice 0 ends there (clamped into (near, far)); 0: plain exponential spacing.
+    static ClusterGrid make(const TileGrid& tiles, uint32_t slices, float nearZ, float farZ, float firstNear = 0.0f);
     uint32_t clusterCount() const { return tiles.tileCount() * slices; }
     uint32_t index(uint32_t tile, uint32_t slice) const { return tile * slices + slice; }
     // Slice of view distance d (the table comparison of cluster_shared.h).

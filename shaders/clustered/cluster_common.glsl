@@ -11,9 +11,9 @@ layout(location = 8) uniform uint uSlices;   // TL_LOC_SLICES
 layout(std430, binding = 9) readonly buffer ClusterSliceBlock { float sliceBoundary[]; };   // slices + 1
 
 uint clusterSliceOf(float d) {
-    if (!(d >= sliceBoundary[1])) return 0u;
-    float nearZ = sliceBoundary[0], farZ = sliceBoundary[uSlices];
-    float guess = floor(log(d / nearZ) / log(farZ / nearZ) * float(uSlices));
+    if (uSlices <= 1u || !(d >= sliceBoundary[1])) return 0u;
+    float firstZ = sliceBoundary[1], farZ = sliceBoundary[uSlices];
+    float guess = 1.0 + floor(log(d / firstZ) / log(farZ / firstZ) * float(uSlices - 1u));
     uint k = uint(clamp(guess, 0.0, float(uSlices - 1u)));
     while (k + 1u < uSlices && d >= sliceBoundary[k + 1u]) ++k;
     while (k > 0u && d < sliceBoundary[k]) --k;

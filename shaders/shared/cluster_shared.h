@@ -5,9 +5,13 @@
 //   cluster (tx, ty, k) = screen tile (tx, ty) of the tile grid x depth slice k, index
 //   c = (ty * tilesX + tx) * slices + k   (a tile's slices are contiguous)
 //
-//   Slices are spaced exponentially in view distance d from near to far (Olsson et al. 2012):
-//     slice k covers [near * (far/near)^(k/N), near * (far/near)^((k+1)/N)), k = 0..N-1;
-//   d <= the first boundary goes to slice 0, d >= far to slice N-1.
+//   Slices are spaced exponentially in view distance d (Olsson et al. 2012). Boundary 0 is the near
+//   plane, boundary 1 is `first`, boundaries 1..N are exponential from first to far:
+//     boundary k = first * (far/first)^((k-1)/(N-1)), k >= 1;
+//   first = near * (far/near)^(1/N) makes it the plain near-to-far exponential spacing; a larger
+//   first (the cluster_near setting) gives the space in front of the geometry one slice and the
+//   others finer slices (the "special near slice" of Doom 2016).
+//   d <= boundary 1 goes to slice 0, d >= far to slice N-1.
 //   The boundaries are computed once per frame on the CPU (tl_clusterSliceBoundary, float) and
 //   uploaded; both sides then find a slice by comparing against that one table
 //   (tl_clusterSliceOf: a log() guess, then fixed up with table comparisons), so float differences
@@ -27,10 +31,12 @@ TL_CONST int TL_LOC_SLICES = 8;               // uniform uint uSlices
 TL_CONST int TL_LOC_SCAN_LIMIT = 9;           // tile_scan.comp: per-entry limit (0 = none)
 TL_CONST uint TL_OCCUPANCY_GROUP_SIZE = 256u;
 
-// Boundary k (0..slices) of the exponential slicing, as a view distance.
-TL_FN float tl_clusterSliceBoundary(uint k, uint slices, float nearZ, float farZ)
+// Boundary k (0..slices) of the slicing, as a view distance (firstZ: boundary 1; see above).
+TL_FN float tl_clusterSliceBoundary(uint k, uint slices, float nearZ, float firstZ, float farZ)
 {
-    return nearZ * pow(farZ / nearZ, float(k) / float(slices));
+    if (k == 0u) return nearZ;
+    if (slices <= 1u) return farZ;
+    return firstZ * pow(farZ / firstZ, float(k - 1u) / float(slices - 1u));
 }
 
 // Index of the 64-bit slice mask bit k: (word, bit).

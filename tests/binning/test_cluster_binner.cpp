@@ -14,8 +14,8 @@ using namespace tl::binning;
 
 namespace {
 
-ClusterGrid grid(uint32_t slices, const TileGrid& tg, float nearZ = 0.1f, float farZ = 200.0f) {
-    return ClusterGrid::make(tg, slices, nearZ, farZ);
+ClusterGrid grid(uint32_t slices, const TileGrid& tg, float nearZ = 0.1f, float farZ = 200.0f, float firstNear = 0.0f) {
+    return ClusterGrid::make(tg, slices, nearZ, farZ, firstNear);
 }
 
 }  // namespace
@@ -48,11 +48,40 @@ TEST(ClusterGrid, SlicesAreExponentialAndSliceOfMatchesTheTable) {
     }
 }
 
+// cluster_near: slice 0 ends at the given distance, the others are exponential from there to far;
+// sliceOf still agrees with the table everywhere; 0 (or out of range) is the plain spacing.
+TEST(ClusterGrid, FirstSliceEndsAtClusterNear) {
+    TileGrid tg = TileGrid::make(320, 180, 16);
+    for (uint32_t n : {2u, 24u, 64u}) {
+        ClusterGrid g = grid(n, tg, 0.1f, 200.0f, 3.0f);
+        ASSERT_EQ(g.boundary.size(), n + 1);
+        EXPECT_FLOAT_EQ(g.boundary[0], 0.1f);
+        EXPECT_FLOAT_EQ(g.boundary[1], 3.0f);
+        EXPECT_NEAR(g.boundary[n], 200.0f, 1e-2f);
+        for (uint32_t k = 1; k + 1 < n; ++k)
+            EXPECT_NEAR(g.boundary[k + 1] / g.boundary[k], g.boundary[2] / g.boundary[1], 1e-3) << k;
+        std::mt19937 rng(n);
+        std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+        for (int i = 0; i < 2000; ++i) {
+            float d = 0.1f * std::pow(10.0f, u(rng) + 1.0f);
+            uint32_t k = g.sliceOf(d);
+            ASSERT_LT(k, n);
+            if (k > 0) EXPECT_GE(d, g.boundary[k]) << d;
+            if (k + 1 < n) EXPECT_LT(d, g.boundary[k + 1]) << d;
+        }
+        for (uint32_t k = 1; k < n; ++k) EXPECT_EQ(g.sliceOf(g.boundary[k]), k);
+    }
+    ClusterGrid plain = grid(24, tg), zero = grid(24, tg, 0.1f, 200.0f, 0.0f), past = grid(24, tg, 0.1f, 200.0f, 500.0f);
+    EXPECT_EQ(plain.boundary, zero.boundary);
+    EXPECT_LT(past.boundary[1], 200.0f);   // clamped inside (near, far)
+    EXPECT_EQ(grid(1, tg, 0.1f, 200.0f, 3.0f).boundary.back(), grid(1, tg).boundary.back());
+}
+
 TEST(ClusterBinner, NeverMissesALightTouchingAPointOfTheCluster) {
     for (uint32_t seed = 1; seed <= 10; ++seed) {
         TileGrid tg = TileGrid::make(seed % 2 ? 333 : 320, 181, seed % 3 == 0 ? 7 : 16);
         test::Scene sc = test::randomScene(seed, tg, 200);
-        ClusterGrid g = grid(seed % 2 ? 24 : 64, tg);
+        ClusterGrid g = grid(seed % 2 ? 24 : 64, tg, 0.1f, 200.0f, seed % 3 == 1 ? 4.0f : 0.0f);   // some with cluster_near
         for (BoundsMethod m : {BoundsMethod::Sphere, BoundsMethod::AabbCorners}) {
             ClusterOptions o;
             o.bounds = m;

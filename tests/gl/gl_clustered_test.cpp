@@ -50,6 +50,7 @@ TEST_P(ClusteredMatchesForward, EveryChannelWithinOne) {
     if (room) ref.lab.useLights(lights);
     auto a = ref.renderImage();
     s.renderer = "clustered";
+    if (builder == "cpu") s.clusterNear = 2.0f;   // the special first slice (the GPU cases keep the plain spacing)
     test::TestLab t(s, room);
     if (room) t.lab.useLights(lights);
     auto b = t.renderImage();
@@ -81,6 +82,7 @@ TEST(Clustered, GpuListsEqualCpuListsAsSets) {
         for (int tile : {16, 13}) {
             Settings s = clusteredSettings("gpu");
             s.clusterSlices = int(slices);
+            s.clusterNear = tile == 13 ? 2.5f : 0.0f;   // the special first slice on half the configs
             s.tileSize = tile;
             s.lights = 200;
             test::TestLab t(s, true);
