@@ -126,7 +126,8 @@ else
 fi
 # 7. The thesis's grid (assets/sweeps/thesis-appendix2.json) end to end, reduced with --sweep-axis
 #    (landscape only, 2 light counts, one depth, 2 tile sizes, 240x136): every renderer of the file,
-#    one row per point; forward / deferred rows past the first reuse its numbers (same_as_row).
+#    one row per point; forward / deferred / tiled-deferred rows past the first reuse its numbers
+#    (same_as_row: they ignore the tile axes).
 if "$BIN" --headless --sweep assets/sweeps/thesis-appendix2.json --sweep-axis scene=landscape --sweep-axis lights=16,128 \
      --sweep-axis tile_depth=16 --sweep-axis tile_size=32,64 --sweep-axis width=240 --sweep-axis height=136 \
      --sweep-frames 1,2 --out "$OUT/thesis.csv" 2>"$OUT/thesis.err"; then
@@ -137,7 +138,7 @@ assert len(rows) == 7 * 2 * 2, len(rows)
 assert {r["renderer"] for r in rows} == {"forward", "deferred", "tiled-cpu", "tiled-gpu-atomic", "tiled-gpu", "tiled-deferred", "clustered"}
 for i, r in enumerate(rows):
     reused = r["same_as_row"] != ""
-    assert reused == (r["renderer"] in ("forward", "deferred") and r["tile_size"] == "64"), (i, r["renderer"], r["same_as_row"])
+    assert reused == (r["renderer"] in ("forward", "deferred", "tiled-deferred") and r["tile_size"] == "64"), (i, r["renderer"], r["same_as_row"])
     if reused:
         assert rows[int(r["same_as_row"])]["fps"] == r["fps"]
     assert r["fps"] and r["bounds"] == "aabb-corners" and r["cpu_tiler"] == "thesis" and r["cpu_layout"] == "texture3d"
