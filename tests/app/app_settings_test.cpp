@@ -58,7 +58,9 @@ TEST(Settings, CsvHasRequiredColumnsInOrder) {
     }
     // Every csv-flagged settings field is a column.
     for (const SettingsField& f : settingsFields())
-        if (f.csv) EXPECT_NE(std::find(cols.begin(), cols.end(), f.key), cols.end()) << f.key;
+        if (f.csv) {
+            EXPECT_NE(std::find(cols.begin(), cols.end(), f.key), cols.end()) << f.key;
+        }
 }
 
 TEST(Settings, TileListsOverTheMemoryBudgetAreRefusedWithTheSize) {

@@ -37,8 +37,12 @@ TEST(ClusterGrid, SlicesAreExponentialAndSliceOfMatchesTheTable) {
             float d = 0.1f * std::pow(10.0f, u(rng) + 1.0f);
             uint32_t k = g.sliceOf(d);
             ASSERT_LT(k, n);
-            if (k > 0) EXPECT_GE(d, g.boundary[k]) << d;
-            if (k + 1 < n) EXPECT_LT(d, g.boundary[k + 1]) << d;
+            if (k > 0) {
+                EXPECT_GE(d, g.boundary[k]) << d;
+            }
+            if (k + 1 < n) {
+                EXPECT_LT(d, g.boundary[k + 1]) << d;
+            }
         }
         // Exactly on a boundary: the slice that starts there.
         for (uint32_t k = 1; k < n; ++k) EXPECT_EQ(g.sliceOf(g.boundary[k]), k);
@@ -66,8 +70,12 @@ TEST(ClusterGrid, FirstSliceEndsAtClusterNear) {
             float d = 0.1f * std::pow(10.0f, u(rng) + 1.0f);
             uint32_t k = g.sliceOf(d);
             ASSERT_LT(k, n);
-            if (k > 0) EXPECT_GE(d, g.boundary[k]) << d;
-            if (k + 1 < n) EXPECT_LT(d, g.boundary[k + 1]) << d;
+            if (k > 0) {
+                EXPECT_GE(d, g.boundary[k]) << d;
+            }
+            if (k + 1 < n) {
+                EXPECT_LT(d, g.boundary[k + 1]) << d;
+            }
         }
         for (uint32_t k = 1; k < n; ++k) EXPECT_EQ(g.sliceOf(g.boundary[k]), k);
     }
@@ -183,7 +191,9 @@ TEST(ClusterBinner, ImportanceKeepsTheMostImportantInAscendingId) {
         ASSERT_TRUE(std::is_sorted(a.begin(), a.end()));
         for (uint32_t id : a) ASSERT_TRUE(std::binary_search(all.begin(), all.end(), id));
         differentFromDrop += !std::equal(a.begin(), a.end(), d.begin(), d.end());
-        if (im.dropped[c] == 0) ASSERT_TRUE(std::equal(a.begin(), a.end(), all.begin(), all.end()));
+        if (im.dropped[c] == 0) {
+            ASSERT_TRUE(std::equal(a.begin(), a.end(), all.begin(), all.end()));
+        }
     }
     EXPECT_GT(differentFromDrop, 0) << "importance should keep other lights than drop somewhere";
 }
