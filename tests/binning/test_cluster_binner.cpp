@@ -18,6 +18,26 @@ ClusterGrid grid(uint32_t slices, const TileGrid& tg, float nearZ = 0.1f, float 
     return ClusterGrid::make(tg, slices, nearZ, farZ, firstNear);
 }
 
+// sliceOf agrees with the boundary table: random distances 0.01 m .. 10 km land between their
+// slice's boundaries, and a distance exactly on a boundary goes to the slice that starts there.
+void expectSliceOfMatchesTable(const ClusterGrid& g, uint32_t seed) {
+    const uint32_t n = g.slices;
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    for (int i = 0; i < 2000; ++i) {
+        float d = 0.1f * std::pow(10.0f, u(rng) + 1.0f);
+        uint32_t k = g.sliceOf(d);
+        ASSERT_LT(k, n);
+        if (k > 0) {
+            EXPECT_GE(d, g.boundary[k]) << d;
+        }
+        if (k + 1 < n) {
+            EXPECT_LT(d, g.boundary[k + 1]) << d;
+        }
+    }
+    for (uint32_t k = 1; k < n; ++k) EXPECT_EQ(g.sliceOf(g.boundary[k]), k);
+}
+
 }  // namespace
 
 TEST(ClusterGrid, SlicesAreExponentialAndSliceOfMatchesTheTable) {
@@ -31,21 +51,7 @@ TEST(ClusterGrid, SlicesAreExponentialAndSliceOfMatchesTheTable) {
             EXPECT_GT(g.boundary[k + 1], g.boundary[k]);
             EXPECT_NEAR(g.boundary[k + 1] / g.boundary[k], g.boundary[1] / g.boundary[0], 1e-3);
         }
-        std::mt19937 rng(n);
-        std::uniform_real_distribution<float> u(-3.0f, 3.0f);
-        for (int i = 0; i < 2000; ++i) {
-            float d = 0.1f * std::pow(10.0f, u(rng) + 1.0f);
-            uint32_t k = g.sliceOf(d);
-            ASSERT_LT(k, n);
-            if (k > 0) {
-                EXPECT_GE(d, g.boundary[k]) << d;
-            }
-            if (k + 1 < n) {
-                EXPECT_LT(d, g.boundary[k + 1]) << d;
-            }
-        }
-        // Exactly on a boundary: the slice that starts there.
-        for (uint32_t k = 1; k < n; ++k) EXPECT_EQ(g.sliceOf(g.boundary[k]), k);
+        expectSliceOfMatchesTable(g, n);
         EXPECT_EQ(g.sliceOf(0.0f), 0u);
         EXPECT_EQ(g.sliceOf(1e9f), n - 1);
         EXPECT_EQ(g.sliceOf(std::nanf("")), 0u);
@@ -64,20 +70,7 @@ TEST(ClusterGrid, FirstSliceEndsAtClusterNear) {
         EXPECT_NEAR(g.boundary[n], 200.0f, 1e-2f);
         for (uint32_t k = 1; k + 1 < n; ++k)
             EXPECT_NEAR(g.boundary[k + 1] / g.boundary[k], g.boundary[2] / g.boundary[1], 1e-3) << k;
-        std::mt19937 rng(n);
-        std::uniform_real_distribution<float> u(-3.0f, 3.0f);
-        for (int i = 0; i < 2000; ++i) {
-            float d = 0.1f * std::pow(10.0f, u(rng) + 1.0f);
-            uint32_t k = g.sliceOf(d);
-            ASSERT_LT(k, n);
-            if (k > 0) {
-                EXPECT_GE(d, g.boundary[k]) << d;
-            }
-            if (k + 1 < n) {
-                EXPECT_LT(d, g.boundary[k + 1]) << d;
-            }
-        }
-        for (uint32_t k = 1; k < n; ++k) EXPECT_EQ(g.sliceOf(g.boundary[k]), k);
+        expectSliceOfMatchesTable(g, n);
     }
     ClusterGrid plain = grid(24, tg), zero = grid(24, tg, 0.1f, 200.0f, 0.0f), past = grid(24, tg, 0.1f, 200.0f, 500.0f);
     EXPECT_EQ(plain.boundary, zero.boundary);

@@ -217,6 +217,17 @@ struct TestLab {
     }
 };
 
+// Two builds of the same lists (TileLists or ClusterLists) are identical: visible lights,
+// offsets, counts, dropped counts and every index, in order.
+template <class Lists>
+void expectIdenticalLists(const Lists& a, const Lists& b, const std::string& what) {
+    EXPECT_EQ(a.visibleLights, b.visibleLights) << what;
+    EXPECT_EQ(a.offset, b.offset) << what;
+    EXPECT_EQ(a.count, b.count) << what;
+    EXPECT_EQ(a.dropped, b.dropped) << what;
+    EXPECT_TRUE(a.indices == b.indices) << what;
+}
+
 // The CPU binner's lists (fast variant, refineRows off: the GPU tilers test whole rects) for
 // the lab's current lights and camera under settings s.
 inline binning::TileLists cpuLists(Lab& lab, const Settings& s) {

@@ -213,11 +213,7 @@ TEST(Clustered, TwoLevelListsIdenticalToOneLevel) {
         binning::ClusterLists two = renderClusters(t);
         EXPECT_TRUE(r->usedTwoLevel());
         ASSERT_GT(one.totalRefs(), 0u) << what;
-        EXPECT_EQ(one.visibleLights, two.visibleLights) << what;
-        EXPECT_EQ(one.offset, two.offset) << what;
-        EXPECT_EQ(one.count, two.count) << what;
-        EXPECT_EQ(one.dropped, two.dropped) << what;
-        EXPECT_TRUE(one.indices == two.indices) << what;
+        test::expectIdenticalLists(one, two, what);
         if (std::string(c.overflow) != "unbounded") {
             EXPECT_GT(one.droppedRefs(), 0u) << what << ": should overflow";
         }
