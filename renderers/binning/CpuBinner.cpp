@@ -24,6 +24,9 @@ constexpr std::array<std::string_view, 2> VARIANT_NAMES = {"thesis", "fast"};
 constexpr size_t PARALLEL_MIN_LIGHTS = 256;
 // Fast Drop on plain rects: tile rows per band (a band's hot list lines stay in L1/L2).
 constexpr uint32_t BAND_SHIFT = 2, BAND_ROWS = 1u << BAND_SHIFT;
+// Fast Drop on plain rects: unsaturated bands with at least this many candidates per tile (one
+// cache line of ids) are swept row by row (sweepBand); others take the light-major walk.
+constexpr uint32_t SWEEP_MIN_MEAN = 16;
 constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
 
 inline void cpuRelax()
@@ -272,10 +275,13 @@ struct Scratch {
     std::vector<uint32_t> cnt, off, cur;
     std::vector<RowSpan> spans;
     std::vector<Candidate> cand;
-    // Drop on plain rects (binFastRects): per band row, next non-full tile; rows of the band
-    // that still have a non-full tile; full tiles per row; 2D difference grid of candidates.
-    std::vector<uint32_t> bandNext, rowNext, rowFull;
+    // Drop on plain rects (binFastRects, processBand): 2D difference grid and per-tile counts of
+    // candidates; sweepBand: one row's lists at the stride of its fullest tile;
+    // fillBandSaturated: per band row, next non-full tile; rows with a non-full tile; full tiles.
     std::vector<int32_t> bandDiff, col;
+    std::vector<uint32_t> candTile, act;
+    std::vector<TileRect> bandRects;
+    std::vector<uint32_t> bandNext, rowNext, rowFull;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -343,6 +349,8 @@ struct CpuBinner::Impl {
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk,
                     uint32_t* bandCounts);
     void processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
+    void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
+    void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
 };
@@ -618,70 +626,145 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX, depth = f.depth, stride = n + 1;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
-    growTo(s.bandNext, size_t(nr) * stride);
+    const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
     growTo(s.bandDiff, size_t(nr + 1) * stride);
+    growTo(s.col, stride);
+    growTo(s.candTile, size_t(nr) * n);
+    int32_t* diff = s.bandDiff.data();
+    uint32_t* cand = s.candTile.data();
+    std::fill(diff, diff + size_t(nr + 1) * stride, 0);
+    const int br0 = int(r0), br1 = int(r1) - 1;
+    // Candidates per tile: O(1) per light on a 2D difference grid, summed up before any list is
+    // written, so the band knows whether any of its tiles saturates.
+    growTo(s.bandRects, e1 - e0);  // the band's rects, gathered once for both passes below
+    TileRect* bandRects = s.bandRects.data();
+    for (uint32_t e = e0; e < e1; ++e) {
+        const TileRect l = bandRects[e - e0] = rects[bandList[e]];
+        const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
+        const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
+        diff[y0 * stride + x0] += 1;
+        diff[y0 * stride + x1 + 1] -= 1;
+        diff[(y1 + 1) * stride + x0] -= 1;
+        diff[(y1 + 1) * stride + x1 + 1] += 1;
+    }
+    uint32_t maxCand = 0;
+    uint64_t sumCand = 0;
+    {
+        int32_t* col = s.col.data();
+        std::fill(col, col + stride, 0);
+        for (uint32_t y = 0; y < nr; ++y) {
+            int32_t run = 0;
+            for (uint32_t x = 0; x < n; ++x) {
+                col[x] += diff[y * stride + x];
+                run += col[x];
+                cand[y * n + x] = uint32_t(run);
+                maxCand = std::max(maxCand, uint32_t(run));
+                sumCand += uint64_t(run);
+            }
+        }
+    }
+    const uint32_t* count = out.count.data() + size_t(r0) * n;
+    // The sweep pays a copy per id; it wins where lists span cache lines (light-major writes then
+    // touch a cold line per id), not on sparse bands (a line per tile either way).
+    if (maxCand <= depth && sumCand >= uint64_t(SWEEP_MIN_MEAN) * nr * n) sweepBand(band, s, f, out);
+    else fillBandSaturated(band, s, f, out);
+    for (uint32_t y = 0; y < nr; ++y) {
+        const uint32_t base = (r0 + y) * n;
+        for (uint32_t x = 0; x < n; ++x) {
+            out.dropped[base + x] = cand[y * n + x] - count[y * n + x];
+            out.offset[base + x] = (base + x) * depth;
+        }
+    }
+}
+
+// No tile of the band saturates: per row, the row's lights (ascending id) are appended to the
+// row's tiles in a scratch whose stride is the row's fullest tile (a few KB, stays in L1 across
+// rows), then each tile's list is copied out front to back. The light-major walk straight into
+// the lists touches one cold line per id and tile; this writes each list once, sequentially.
+void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const TileGrid& g = f.grid;
+    const uint32_t n = g.tilesX, depth = f.depth;
+    const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
+    const uint32_t* cand = s.candTile.data();
+    const TileRect* br = s.bandRects.data();  // gathered by processBand
+    for (uint32_t yy = 0; yy < nr; ++yy) {
+        const int y = int(r0 + yy);
+        const uint32_t* rowCand = cand + size_t(yy) * n;
+        const uint32_t cap = *std::max_element(rowCand, rowCand + n);
+        uint32_t* count = out.count.data() + size_t(r0 + yy) * n;
+        uint32_t* list = out.indices.data() + size_t(r0 + yy) * n * depth;
+        std::fill(count, count + n, 0u);
+        if (cap == 0) continue;
+        growTo(s.act, size_t(n) * cap);
+        uint32_t* __restrict rowLists = s.act.data();
+        uint32_t* __restrict cnt = count;
+        for (uint32_t e = 0; e < e1 - e0; ++e) {
+            const TileRect l = br[e];
+            if (l.ty0 > y || l.ty1 < y) continue;
+            const uint32_t id = l.id;
+            for (uint32_t x = uint32_t(l.tx0), x1 = uint32_t(l.tx1); x <= x1; ++x) rowLists[x * cap + cnt[x]++] = id;
+        }
+        for (uint32_t x = 0; x < n; ++x) {
+            const uint32_t* __restrict src = rowLists + size_t(x) * cap;
+            uint32_t* __restrict dst = list + size_t(x) * depth;
+            for (uint32_t k = 0, c = cnt[x]; k < c; ++k) dst[k] = src[k];
+        }
+    }
+}
+
+// Some tile of the band saturates: lights in ascending id, each written into the tiles of its
+// rect that still have room (the thesis's first come, first kept); rows and tiles that are full
+// are skipped with a union-find "next non-full", so a saturated band costs O(lights + stored).
+void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const TileGrid& g = f.grid;
+    const uint32_t n = g.tilesX, depth = f.depth, stride = n + 1;
+    const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    growTo(s.bandNext, size_t(nr) * stride);
     growTo(s.rowNext, nr + 1);
     growTo(s.rowFull, nr);
-    growTo(s.col, stride);
     uint32_t* next = s.bandNext.data();
-    int32_t* diff = s.bandDiff.data();
     uint32_t* rowNext = s.rowNext.data();
     uint32_t* rowFull = s.rowFull.data();
     for (uint32_t y = 0; y < nr; ++y)
         for (uint32_t x = 0; x <= n; ++x) next[y * stride + x] = x;
-    std::fill(diff, diff + size_t(nr + 1) * stride, 0);
     for (uint32_t y = 0; y <= nr; ++y) rowNext[y] = y;
     std::fill(rowFull, rowFull + nr, 0u);
     uint32_t* count = out.count.data() + size_t(r0) * n;
     std::fill(count, count + size_t(nr) * n, 0u);
     uint32_t* indices = out.indices.data() + size_t(r0) * n * depth;
     const int br0 = int(r0), br1 = int(r1) - 1;
-    {
-        for (uint32_t e = bandStart[band], eEnd = bandStart[band + 1]; e < eEnd; ++e) {
-            const TileRect l = rects[bandList[e]];
-            const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
-            const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
-            diff[y0 * stride + x0] += 1;
-            diff[y0 * stride + x1 + 1] -= 1;
-            diff[(y1 + 1) * stride + x0] -= 1;
-            diff[(y1 + 1) * stride + x1 + 1] += 1;
-            for (uint32_t y = findLive(rowNext, y0); y <= y1; y = findLive(rowNext, y + 1)) {
-                uint32_t* nx = next + y * stride;
-                uint32_t* cnt = count + y * n;
-                uint32_t* idx = indices + size_t(y) * n * depth;
-                // Walk x linearly while tiles have room (no load on the loop-carried path); jump
-                // over runs of full tiles with the union-find.
-                for (uint32_t x = findLive(nx, x0); x <= x1;) {
-                    const uint32_t c = cnt[x];
-                    if (c >= depth) {
-                        x = findLive(nx, x);
-                        continue;
-                    }
-                    uint32_t* slot = idx + size_t(x) * depth + c;
-                    *slot = l.id;
-                    // The tile's next cache line: fetched for writing before the store needs it,
-                    // so line misses do not stall the store buffer (the lists far exceed L2).
-                    if ((reinterpret_cast<uintptr_t>(slot) & 63) == 0) __builtin_prefetch(slot + 16, 1, 3);
-                    cnt[x] = c + 1;
-                    if (c + 1 == depth) {
-                        nx[x] = x + 1;
-                        if (++rowFull[y] == n) rowNext[y] = y + 1;
-                    }
-                    ++x;
+    const TileRect* br = s.bandRects.data();  // gathered by processBand
+    for (uint32_t e = 0, eEnd = bandStart[band + 1] - bandStart[band]; e < eEnd; ++e) {
+        const TileRect l = br[e];
+        const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
+        const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
+        for (uint32_t y = findLive(rowNext, y0); y <= y1; y = findLive(rowNext, y + 1)) {
+            uint32_t* nx = next + y * stride;
+            uint32_t* cnt = count + y * n;
+            uint32_t* idx = indices + size_t(y) * n * depth;
+            // Walk x linearly while tiles have room (no load on the loop-carried path); jump
+            // over runs of full tiles with the union-find.
+            for (uint32_t x = findLive(nx, x0); x <= x1;) {
+                const uint32_t c = cnt[x];
+                if (c >= depth) {
+                    x = findLive(nx, x);
+                    continue;
                 }
+                uint32_t* slot = idx + size_t(x) * depth + c;
+                *slot = l.id;
+                // The tile's next cache line: fetched for writing before the store needs it,
+                // so line misses do not stall the store buffer (the lists far exceed L2).
+                if ((reinterpret_cast<uintptr_t>(slot) & 63) == 0) __builtin_prefetch(slot + 16, 1, 3);
+                cnt[x] = c + 1;
+                if (c + 1 == depth) {
+                    nx[x] = x + 1;
+                    if (++rowFull[y] == n) rowNext[y] = y + 1;
+                }
+                ++x;
             }
-        }
-    }
-    int32_t* col = s.col.data();
-    std::fill(col, col + stride, 0);
-    for (uint32_t y = 0; y < nr; ++y) {
-        int32_t run = 0;
-        const uint32_t base = (r0 + y) * n;
-        for (uint32_t x = 0; x < n; ++x) {
-            col[x] += diff[y * stride + x];
-            run += col[x];
-            out.dropped[base + x] = uint32_t(run) - count[y * n + x];
-            out.offset[base + x] = (base + x) * depth;
         }
     }
 }
