@@ -7,7 +7,7 @@
 #   2: thesis-appendix2.json (full grid, landscape + Sponza), scale.json, the CPU binning
 #      benchmark on the machine's cores, Sponza x every renderer, gpu-tile-sizes.json
 #   3: the tilers, 1M lights (tiled-gpu, clustered, tiled-deferred), clustered slice counts, scale,
-#      clustered vs 2D (a re-run after the culling changes of session 3)
+#      clustered vs 2D (a re-run after the culling changes of session 3), the CPU binning benchmark
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -59,6 +59,10 @@ case "$STAGE" in
       --sweep-axis lights=1024,4096,16384 --sweep-axis depth_bounds=off --sweep-axis scene=atrium,$SPONZA
     sweep 40 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
     sweep 40 scale assets/sweeps/scale.json
+    timeout 40 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real' \
+      --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+      --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
+    echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
