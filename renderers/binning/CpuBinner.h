@@ -22,8 +22,10 @@
 //           variant runs it 4 lights per SSE op), else the exact near-clipped projection.
 //   Fast, Drop, plain rects (refineRows off or a corner method): lights in chunks per thread
 //           (bounds, compacted tile rects, band lists of 4 tile rows), then bands handed out
-//           dynamically: per light O(1) on a 2D difference grid (exact dropped counts) plus
-//           only its rows / tiles that are not full yet (union-find skip) -- so a saturated
+//           dynamically: per light O(1) on a 2D difference grid (exact dropped counts), summed
+//           first; a band with no full tile and dense lists is filled row by row in an L1-sized
+//           scratch and copied out (each list written once, front to back); otherwise each light
+//           walks only its rows / tiles that are not full yet (union-find skip) -- so a saturated
 //           scene costs O(lights + stored refs), not O(light-tile pairs).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           pool of `threads` (the caller is thread 0), one parallel region per frame:
