@@ -10,7 +10,6 @@
 #include "ProceduralScenes.h"
 #include "CpuBinner.h"
 #include "gpu_shared.h"
-#include "../shaders/deferred/deferred_shared.h"
 
 namespace tl {
 
@@ -167,11 +166,12 @@ void Lab::frame(double dt) {
     f.viewProj = proj * view;
     f.cameraPos = glm::vec4(mCamera.position, 1.0f);
     f.ambient = glm::vec4(glm::vec3(mSettings.ambient), mSettings.exposure);
-    // The tile grid the frame's lists use: tiled-deferred has its own fixed 16 px tiles and
-    // unbounded candidate lists (no cap: counts.y = ~0, the count overlay's "at the cap").
-    const bool tiledDeferred = mSettings.renderer == "tiled-deferred";
-    const int S = tiledDeferred ? int(gpu::TL_DEFERRED_TILE) : mSettings.tileSize;
-    const bool unboundedLists = tiledDeferred || mSettings.overflow == "unbounded";
+    // The tile grid the frame's lists use: a renderer may fix its own tile size and use
+    // unbounded lists (tiled-deferred's candidates; no cap: counts.y = ~0, the count overlay's
+    // "at the cap").
+    const RendererTiling tiling = rendererTiling(mSettings.renderer);
+    const int S = tiling.fixedTileSize ? int(tiling.fixedTileSize) : mSettings.tileSize;
+    const bool unboundedLists = tiling.unbounded || mSettings.overflow == "unbounded";
     f.viewport = glm::uvec4(mSettings.width, mSettings.height, S, (mSettings.width + S - 1) / S);
     f.counts = glm::uvec4(uint32_t(mLights.size()), unboundedLists ? 0xffffffffu : uint32_t(mSettings.tileDepth),
                           (mSettings.height + S - 1) / S, 0);

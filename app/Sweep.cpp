@@ -476,14 +476,13 @@ std::string measurementKey(const Settings& s) {
     const Settings d;
     c.vsync = d.vsync;
     c.frames = d.frames;
-    // tiled-deferred fixes its own tiling (16 px, unbounded, sphere bounds, no depth bounds).
-    const bool noTiles = s.renderer == "forward" || s.renderer == "deferred" || s.renderer == "tiled-deferred";
+    // Renderers without tiles, or with a tiling of their own (tiled-deferred), ignore the Tiling group.
+    const RendererTiling t = rendererTiling(s.renderer);
     for (const SettingsField& f : settingsFields()) {
         const std::string key = f.key, g = f.group;
-        bool ignored = (noTiles && g == "Tiling") || (s.renderer != "clustered" && g == "Clustered") ||
-                       (s.renderer != "tiled-cpu" && s.renderer != "tiled-auto" && !s.compareTilers &&
-                        (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads")) ||
-                       (s.renderer == "clustered" && key == "depth_bounds");   // clusters are its depth bounds
+        bool ignored = (!t.tiles && g == "Tiling") || (!t.clusters && g == "Clustered") ||
+                       (!t.cpuTiler && !s.compareTilers && (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads")) ||
+                       (t.clusters && key == "depth_bounds");   // clusters are its depth bounds
         if (ignored && key != "tile_memory_budget_mb") std::visit([&](auto m) { c.*m = d.*m; }, f.member);
     }
     return toJson(c).dump();

@@ -66,6 +66,18 @@ public:
 };
 
 std::vector<std::string> rendererNames();
+
+// What a renderer takes from Settings' tiling, known from its name alone (the frame block, the
+// overlays and the sweep's row reuse need it before or without an instance).
+struct RendererTiling {
+    bool tiles = false;         // builds tile lists from the Tiling settings group
+    bool clusters = false;      // reads the Clustered group (its clusters are its depth bounds)
+    uint32_t fixedTileSize = 0; // nonzero: its lists use this tile size, whatever tile_size says
+    bool unbounded = false;     // its lists never cap (tile_depth and overflow ignored)
+    bool cpuTiler = false;      // reads cpu_tiler / cpu_layout / cpu_threads
+};
+// Unknown names: all false (makeRenderer reports them).
+RendererTiling rendererTiling(const std::string& name);
 // nullptr + message for an unknown name.
 std::unique_ptr<Renderer> makeRenderer(const std::string& name, std::string& error);
 // compareTilers: tiled-cpu / tiled-gpu also build the lists with the other tiler each frame.

@@ -8,10 +8,24 @@
 #include "TiledDeferredRenderer.h"
 #include "TiledGpuRenderer.h"
 #include "Renderer.h"
+#include "gpu_shared.h"
+#include "../shaders/deferred/deferred_shared.h"
 
 namespace tl {
 
 std::vector<std::string> rendererNames() { return {"forward", "tiled-cpu", "tiled-gpu", "tiled-gpu-atomic", "tiled-auto", "deferred", "tiled-deferred", "clustered"}; }
+
+RendererTiling rendererTiling(const std::string& name) {
+    RendererTiling t;
+    if (name == "tiled-cpu" || name == "tiled-gpu" || name == "tiled-gpu-atomic" || name == "tiled-auto") t.tiles = true;
+    if (name == "tiled-cpu" || name == "tiled-auto") t.cpuTiler = true;
+    if (name == "clustered") t.tiles = t.clusters = true;
+    if (name == "tiled-deferred") {  // candidate lists of its own (TiledDeferredRenderer.h)
+        t.fixedTileSize = gpu::TL_DEFERRED_TILE;
+        t.unbounded = true;
+    }
+    return t;
+}
 
 std::unique_ptr<Renderer> makeRenderer(const std::string& name, bool compareTilers, std::string& error) {
     if (compareTilers && name == "tiled-cpu") return std::make_unique<TiledAutoRenderer>(TiledAutoRenderer::Policy::FixedCpu);
