@@ -157,6 +157,11 @@ struct TileRect {          // 12 bytes: a visible light's tile rect (fast Drop, 
     int16_t tx0, ty0, tx1, ty1;
 };
 
+struct RowEntry {         // 8 bytes: one light's tile span in one row (fast, Drop / Unbounded)
+    uint32_t id;
+    int16_t tx0, tx1;      // empty when tx0 > tx1
+};
+
 struct RowSpan {
     float x0, x1;          // pixels
     int tx0, tx1;          // tiles, empty when tx0 > tx1
@@ -311,7 +316,7 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> rowCursor;         // fast: write cursors, same layout
     std::vector<uint32_t> rowStart;          // rows + 1
     std::vector<uint32_t> rowList;           // slots of the lights touching each row, ascending
-    std::vector<glm::ivec2> rowTiles;        // Unbounded: tile span of each row-list entry
+    std::vector<RowEntry> rowSpans;          // Drop, Unbounded: id + tile span of each row-list entry
     std::vector<uint32_t> chunkEnd, chunkVisible;
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     uint32_t bandRows = 1, bandCount = 1;
@@ -454,37 +459,73 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
     std::fill(s.diff.begin(), s.diff.begin() + n + 1, 0);
     switch (options.overflow) {
     case OverflowPolicy::Drop: {
-        growTo(s.next, n + 1);
-        for (uint32_t x = 0; x <= n; ++x) s.next[x] = x;
-        std::fill(count, count + n, 0u);
-        uint32_t* indices = out.indices.data() + size_t(base) * depth;
+        const RowEntry* rl = rowSpans.data();
         for (uint32_t e = e0; e < e1; ++e) {
-            const LightRec& l = recs[rowList[e]];
-            const RowSpan rs = rowSpan(l, row, f);
-            if (rs.tx0 > rs.tx1) continue;
-            ++s.diff[rs.tx0];
-            --s.diff[rs.tx1 + 1];
-            for (uint32_t x = findNonFull(s.next.data(), uint32_t(rs.tx0)); x <= uint32_t(rs.tx1);
-                 x = findNonFull(s.next.data(), x + 1)) {
-                indices[size_t(x) * depth + count[x]] = l.id;
-                if (++count[x] == depth) s.next[x] = x + 1;
-            }
+            if (rl[e].tx0 > rl[e].tx1) continue;
+            ++s.diff[rl[e].tx0];
+            --s.diff[rl[e].tx1 + 1];
         }
+        growTo(s.candTile, n);
+        uint32_t* cand = s.candTile.data();
+        uint32_t maxCand = 0;
+        uint64_t sumCand = 0;
         int32_t run = 0;
         for (uint32_t x = 0; x < n; ++x) {
             run += s.diff[x];
-            dropped[x] = uint32_t(run) - count[x];
+            cand[x] = uint32_t(run);
+            maxCand = std::max(maxCand, cand[x]);
+            sumCand += cand[x];
+        }
+        std::fill(count, count + n, 0u);
+        uint32_t* indices = out.indices.data() + size_t(base) * depth;
+        if (maxCand <= depth && sumCand >= uint64_t(SWEEP_MIN_MEAN) * n) {
+            // No tile of the row is full, lists dense: fill an L1-sized scratch (stride = the
+            // fullest tile), copy each list out front to back (sweepBand's reasoning).
+            growTo(s.act, size_t(n) * maxCand);
+            uint32_t* __restrict rowLists = s.act.data();
+            uint32_t* __restrict cnt = count;
+            for (uint32_t e = e0; e < e1; ++e) {
+                const RowEntry r = rl[e];
+                for (int x = r.tx0; x <= r.tx1; ++x) rowLists[uint32_t(x) * maxCand + cnt[x]++] = r.id;
+            }
+            for (uint32_t x = 0; x < n; ++x) {
+                const uint32_t* __restrict src = rowLists + size_t(x) * maxCand;
+                uint32_t* __restrict dst = indices + size_t(x) * depth;
+                for (uint32_t k = 0, c = cnt[x]; k < c; ++k) dst[k] = src[k];
+            }
+        } else {
+            // Lights in ascending id into the tiles that still have room; runs of full tiles
+            // are jumped with the union-find "next non-full".
+            growTo(s.next, n + 1);
+            for (uint32_t x = 0; x <= n; ++x) s.next[x] = x;
+            for (uint32_t e = e0; e < e1; ++e) {
+                const RowEntry r = rl[e];
+                if (r.tx0 > r.tx1) continue;
+                for (uint32_t x = findNonFull(s.next.data(), uint32_t(r.tx0)); x <= uint32_t(r.tx1);) {
+                    const uint32_t c = count[x];
+                    if (c >= depth) {
+                        x = findNonFull(s.next.data(), x);
+                        continue;
+                    }
+                    indices[size_t(x) * depth + c] = r.id;
+                    count[x] = c + 1;
+                    if (c + 1 == depth) s.next[x] = x + 1;
+                    ++x;
+                }
+            }
+        }
+        for (uint32_t x = 0; x < n; ++x) {
+            dropped[x] = cand[x] - count[x];
             out.offset[base + x] = (base + x) * depth;
         }
         break;
     }
     case OverflowPolicy::Unbounded: {
         for (uint32_t e = e0; e < e1; ++e) {
-            const RowSpan rs = rowSpan(recs[rowList[e]], row, f);
-            rowTiles[e] = {rs.tx0, rs.tx1};
-            if (rs.tx0 > rs.tx1) continue;
-            ++s.diff[rs.tx0];
-            --s.diff[rs.tx1 + 1];
+            const RowEntry& r = rowSpans[e];
+            if (r.tx0 > r.tx1) continue;
+            ++s.diff[r.tx0];
+            --s.diff[r.tx1 + 1];
         }
         int32_t run = 0;
         for (uint32_t x = 0; x < n; ++x) {
@@ -539,8 +580,8 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
     growTo(s.cur, n);
     for (uint32_t x = 0; x < n; ++x) s.cur[x] = out.offset[base + x];
     for (uint32_t e = rowStart[row]; e < rowStart[row + 1]; ++e) {
-        const uint32_t id = recs[rowList[e]].id;
-        for (int x = rowTiles[e].x; x <= rowTiles[e].y; ++x) out.indices[s.cur[x]++] = id;
+        const RowEntry r = rowSpans[e];
+        for (int x = r.tx0; x <= r.tx1; ++x) out.indices[s.cur[x]++] = r.id;
     }
 }
 
@@ -831,6 +872,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     const uint32_t rows = f.grid.tilesY, tiles = f.grid.tileCount();
     const bool unbounded = options.overflow == OverflowPolicy::Unbounded;
+    const bool spansInA2 = options.overflow != OverflowPolicy::Importance;
     growTo(recs, count);
     growTo(rowCount, size_t(threads) * rows);
     growTo(rowCursor, size_t(threads) * rows);
@@ -870,14 +912,26 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
                 }
             }
             rowStart[rows] = pos;
-            growTo(rowList, pos);
-            if (unbounded) growTo(rowTiles, pos);
+            if (spansInA2) growTo(rowSpans, pos);
+            else growTo(rowList, pos);
         }
         barrier();
         // A2: row lists; chunk order + ascending slots = ascending light id within each row.
+        // Drop / Unbounded: each light's span per row is computed here, while its record is hot,
+        // and stored with its id (phase B then reads only its row's entries, in order).
         uint32_t* cursor = rowCursor.data() + size_t(tid) * rows;
-        for (size_t s = i0; s < chunkEnd[tid]; ++s)
-            for (int ty = recs[s].ty0; ty <= recs[s].ty1; ++ty) rowList[cursor[ty]++] = uint32_t(s);
+        if (spansInA2) {
+            for (size_t s = i0; s < chunkEnd[tid]; ++s) {
+                const LightRec& l = recs[s];
+                for (int ty = l.ty0; ty <= l.ty1; ++ty) {
+                    const RowSpan rs = rowSpan(l, uint32_t(ty), f);
+                    rowSpans[cursor[ty]++] = {l.id, int16_t(rs.tx0), int16_t(rs.tx1)};
+                }
+            }
+        } else {
+            for (size_t s = i0; s < chunkEnd[tid]; ++s)
+                for (int ty = recs[s].ty0; ty <= recs[s].ty1; ++ty) rowList[cursor[ty]++] = uint32_t(s);
+        }
         barrier();
         // B: rows handed out dynamically; each row owns its tiles.
         Scratch& sc = scratch[tid];

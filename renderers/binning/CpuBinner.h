@@ -31,11 +31,15 @@
 //           pool of `threads` (the caller is thread 0), one parallel region per frame:
 //             A  lights split in equal chunks: cull + bounds, records stored compacted,
 //                per-chunk count of lights per tile row            | barrier, prefix sums
-//             A2 each chunk writes its light slots into the row lists (rows x ascending ids)
+//             A2 each chunk writes its light slots into the row lists (rows x ascending ids);
+//                Drop / Unbounded: with each light's id and tile span in that row (rowSpan
+//                computed here while the light's record is hot, 8 bytes per entry)
 //             B  rows handed out dynamically; a row owns its tiles, so no atomics: the
 //                lists come out in ascending id whatever the thread count.
-//                Drop skips full tiles with a "next non-full tile" union-find and counts
-//                drops with a difference array, so saturated scenes cost O(lights) per row.
+//                Drop counts candidates with a difference array first; a row with no full
+//                tile and dense lists goes through an L1-sized scratch (as the bands above),
+//                otherwise full tiles are skipped with a "next non-full tile" union-find, so
+//                saturated scenes cost O(lights) per row.
 //             (Unbounded adds a prefix sum over tiles and a fill pass.)
 //
 // Importance of light L for tile T (Importance policy):
