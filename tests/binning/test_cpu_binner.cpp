@@ -379,6 +379,33 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisSaturated)
     }
 }
 
+// Deep lists on dense scenes: the fast variant's rows (refineRows) and bands (plain rects) with no
+// full tile go through its L1 scratch, rows or bands with one through the light-major walk; both
+// against the thesis loop, lists identical in order, for several thread counts.
+TEST(CpuBinnerDeterminism, FastScratchPathsMatchThesis)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        const Scene s = test::randomScene(seed * 613, g, 6001);
+        for (bool refine : {true, false}) {
+            for (uint32_t depth : {2048u, 96u}) {
+                const TileLists a = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, refine));
+                for (int threads : {1, 2}) {
+                    const TileLists b = binScene(
+                        s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, refine, threads));
+                    ASSERT_TRUE(test::sameLists(a, b)) << "refine " << refine << " depth " << depth << " seed " << seed;
+                }
+                if (depth == 2048) {
+                    EXPECT_EQ(a.droppedRefs(), 0u);
+                    EXPECT_GT(a.meanCount(), 16.0);  // dense enough for the scratch
+                } else {
+                    EXPECT_GT(a.droppedRefs(), 0u);
+                }
+            }
+        }
+    }
+}
+
 // Plain rects without drops equal the Unbounded candidate counts: dropped = candidates - kept,
 // tile by tile, also when whole rows saturate (depth 1 on a dense scene).
 TEST(CpuBinnerPolicies, FastPlainRectsDroppedIsExact)
