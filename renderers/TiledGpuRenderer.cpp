@@ -98,6 +98,9 @@ std::string TiledGpuRenderer::shaderErrors() const {
 
 void TiledGpuRenderer::configureSet(ListSet& set, uint32_t tiles, uint64_t guess, bool unbounded, bool cursors,
                                     const std::string& what) {
+    set.tiles = tiles;
+    set.hasCursors = cursors;
+    set.what = what;
     gl::growBuffer(set.headers, set.headerBytes, size_t(tiles) * sizeof(GpuTileHeader), (what + " headers").c_str());
     gl::growBuffer(set.counts, set.countBytes, size_t(tiles) * 4, (what + " counters").c_str());
     if (cursors) gl::growBuffer(set.cursors, set.cursorBytes, size_t(tiles) * 4, (what + " fill cursors").c_str());
@@ -141,6 +144,15 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     const std::string n = name();
     const bool cursors = mUnbounded && mMode == Mode::Atomic;
     const uint64_t guess = std::min<uint64_t>(uint64_t(tiles) * std::max<uint32_t>(ctx.lightCount, 1), INITIAL_CAPACITY_CAP);
+    // A new light count, grid or culling set-up: the delayed totals say nothing about it yet, so
+    // this frame's unbounded lists wait once for their own totals (syncCapacity).
+    const uint64_t key = (uint64_t(ctx.lightCount) << 32) ^ (uint64_t(tiles) << 8) ^ (uint64_t(mBounds) << 5) ^
+                         (uint64_t(mDepthMode) << 2) ^ (uint64_t(mTwoLevel) << 1) ^ uint64_t(mMode == Mode::Atomic) ^
+                         (uint64_t(mTransparentLists) << 4) ^ (uint64_t(mUnbounded) << 7);
+    if (key != mSyncKey) {
+        mSyncKey = key;
+        mOpaque.sync = mTransparent.sync = mCoarse.sync = true;
+    }
     configureSet(mOpaque, tiles, guess, mUnbounded, cursors, n + ": tile");
     if (mTransparentLists) configureSet(mTransparent, tiles, guess, mUnbounded, cursors, n + ": transparent tile");
     if (mMode == Mode::Ordered)
@@ -190,6 +202,25 @@ void TiledGpuRenderer::scanTiles(const ListSet& set, uint32_t level) {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 }
 
+// Unbounded lists, after the scan: on the first frame of a configuration, read the scan's total
+// (one wait on the GPU) and, when the list would not fit, grow it and scan again, so the fill
+// never overflows the first guess. Later frames grow ahead from the delayed readback alone. An
+// overflow is never wrong (those tiles keep what fits, and tiled-deferred tests all lights there)
+// but can make a frame very slow: 1M lights on the first frames would test every light per pixel.
+void TiledGpuRenderer::syncCapacity(ListSet& set, uint32_t level) {
+    if (!set.sync) return;
+    set.sync = false;
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    uint32_t words[2] = {0, 0};
+    glGetNamedBufferSubData(set.stats.id(), 0, sizeof words, words);
+    const uint32_t total = words[1];
+    set.wantCapacity = std::max(set.wantCapacity, total);
+    if (total <= set.capacity || (mCapacityLimit && set.capacity >= mCapacityLimit)) return;
+    gl::DebugGroup g("grow the lists to this frame's total, scan again");
+    configureSet(set, set.tiles, uint64_t(total) + total / 4, true, set.hasCursors, set.what);
+    scanTiles(set, level);
+}
+
 void TiledGpuRenderer::depthBounds(FrameContext& ctx) {
     gl::DebugGroup g(mDepthMode == TL_DEPTHB_BITMASK ? "tile depth bounds (min/max + 32-cell mask)" : "tile depth bounds (min/max)");
     const gl::Program& p = ctx.targets.samples() > 1 ? mDepthMS : mDepthSS;
@@ -218,6 +249,7 @@ void TiledGpuRenderer::buildCoarse() {
         glDispatchCompute(mCoarseX * mCoarseY, mCoarseChunks, 1);
     }
     scanTiles(mCoarse, TL_LEVEL_COARSE);
+    syncCapacity(mCoarse, TL_LEVEL_COARSE);
     {
         gl::DebugGroup c("cull: coarse fill");
         bindCullBuffers(p, TL_PASS_FILL, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
@@ -235,7 +267,7 @@ void TiledGpuRenderer::buildCoarse() {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 }
 
-void TiledGpuRenderer::cullOrderedSet(const ListSet& set, uint32_t depthMode, uint32_t level) {
+void TiledGpuRenderer::cullOrderedSet(ListSet& set, uint32_t depthMode, uint32_t level) {
     const GLuint p = mCull.id();
     if (!mUnbounded) {
         gl::DebugGroup g(mImportance ? "cull: ordered lists, importance" : "cull: ordered lists, drop");
@@ -249,6 +281,7 @@ void TiledGpuRenderer::cullOrderedSet(const ListSet& set, uint32_t depthMode, ui
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
     }
     scanTiles(set, level);
+    syncCapacity(set, level);
     {
         gl::DebugGroup g("cull: ordered fill");
         bindCullBuffers(p, TL_PASS_FILL, set, depthMode, level);
@@ -275,7 +308,7 @@ void TiledGpuRenderer::cullOrdered(FrameContext& ctx) {
     }
 }
 
-void TiledGpuRenderer::cullAtomic(FrameContext& ctx, const ListSet& set, uint32_t depthMode) {
+void TiledGpuRenderer::cullAtomic(FrameContext& ctx, ListSet& set, uint32_t depthMode) {
     const GLuint p = mCull.id();
     const uint32_t tiles = mGrid.tileCount();
     const uint32_t groups = divUp(ctx.lightCount, TL_ATOMIC_GROUP_SIZE);
@@ -302,6 +335,7 @@ void TiledGpuRenderer::cullAtomic(FrameContext& ctx, const ListSet& set, uint32_
         glDispatchCompute(groups, 1, 1);
     }
     scanTiles(set, TL_LEVEL_ONE);
+    syncCapacity(set, TL_LEVEL_ONE);
     {
         gl::DebugGroup g("cull: atomic fill");
         bindCullBuffers(p, TL_PASS_FILL, set, depthMode, TL_LEVEL_ONE);

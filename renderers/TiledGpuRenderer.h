@@ -113,6 +113,10 @@ private:
         size_t headerBytes = 0, indexBytes = 0, countBytes = 0, cursorBytes = 0;
         uint32_t capacity = 0;       // index list capacity in entries (the guard words excluded)
         uint32_t wantCapacity = 0;   // from the readback: the largest total seen
+        bool sync = false;           // unbounded: wait for this frame's total before the fill (syncCapacity)
+        uint32_t tiles = 0;          // as last configured (configureSet's arguments, for a regrow)
+        bool hasCursors = false;
+        std::string what;
     };
     // One readback slot: [stats uvec4 of opaque, coarse, transparent][headers of `tiles` tiles];
     // tags (tiles, depth, unbounded).
@@ -123,9 +127,10 @@ private:
     void depthBounds(FrameContext& ctx);
     void cull(FrameContext& ctx);
     void cullOrdered(FrameContext& ctx);
-    void cullOrderedSet(const ListSet& set, uint32_t depthMode, uint32_t level);
+    void cullOrderedSet(ListSet& set, uint32_t depthMode, uint32_t level);
     void buildCoarse();
-    void cullAtomic(FrameContext& ctx, const ListSet& set, uint32_t depthMode);
+    void cullAtomic(FrameContext& ctx, ListSet& set, uint32_t depthMode);
+    void syncCapacity(ListSet& set, uint32_t level);
     void scanTiles(const ListSet& set, uint32_t level);
     void queueReadback();
     void collectReadback(FrameContext& ctx);
@@ -143,6 +148,7 @@ private:
     bool mTwoLevel = false;        // two-level culling this frame
     uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
     uint32_t mGuardWords = 0, mCapacityLimit = 0;
+    uint64_t mSyncKey = ~uint64_t(0);   // what the unbounded capacities were last synced for
     uint32_t mCoarseX = 1, mCoarseY = 1, mCoarseChunks = 1;
     // Two levels: mCoarse holds one entry per (coarse tile, light chunk); mCoarseTiles the joined
     // per-coarse-tile headers the fine tiles read (tile_coarse_headers.comp).

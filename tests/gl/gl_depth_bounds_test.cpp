@@ -243,17 +243,23 @@ TEST(TwoLevel, CoarseOverflowFallsBackToAllLights) {
     binning::TileLists one = room.renderLists();
     gpuOf(room.lab)->setTwoLevelThreshold(1000);
     binning::TileLists two = room.renderLists();
+    EXPECT_EQ(gpuOf(room.lab)->coarseOverflowTiles(), 0u) << "a new configuration's first frame waits for its totals";
+    EXPECT_TRUE(one.indices == two.indices);
+    // Forced overflow (capacity hook): the fine tiles under an overflowed coarse tile test all lights.
+    gpuOf(room.lab)->setCapacityLimit(2000);
+    two = room.renderLists();
     const uint32_t overflowed = gpuOf(room.lab)->coarseOverflowTiles();
-    EXPECT_GT(overflowed, 0u) << "the first frame's coarse capacity guess should overflow here";
+    EXPECT_GT(overflowed, 0u) << "2000 coarse entries should not hold 16000 lights";
     EXPECT_EQ(one.count, two.count);
     EXPECT_EQ(one.dropped, two.dropped);
     EXPECT_TRUE(one.indices == two.indices);
+    gpuOf(room.lab)->setCapacityLimit(0);
     bool grown = false;
     for (int f = 0; f < 3 && !grown; ++f) {
         two = room.renderLists();
         grown = gpuOf(room.lab)->coarseOverflowTiles() == 0;
     }
-    EXPECT_TRUE(grown) << "the coarse capacity should grow from the readback";
+    EXPECT_TRUE(grown) << "without the limit the lists should fit again";
     EXPECT_TRUE(one.indices == two.indices);
     EXPECT_EQ(one.dropped, two.dropped);
     std::printf("[ 2-level  ] coarse overflow: %u coarse tiles fell back, identical lists\n", overflowed);
