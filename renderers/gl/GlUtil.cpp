@@ -176,7 +176,9 @@ bool GpuTimer::poll(Slot& s, double& ms) {
     GLuint64 t0 = 0, t1 = 0;
     glGetQueryObjectui64v(s.begin.id(), GL_QUERY_RESULT, &t0);
     glGetQueryObjectui64v(s.end.id(), GL_QUERY_RESULT, &t1);
-    ms = double(t1 - t0) * 1e-6;
+    // A zero timestamp was never written (seen on an H200 when a frame's work did not complete):
+    // report no measurement (NaN, an empty CSV cell) rather than 0 ms.
+    ms = (t0 == 0 || t1 == 0 || t1 < t0) ? 0.0 / 0.0 : double(t1 - t0) * 1e-6;
     s.pending = false;
     return true;
 }
