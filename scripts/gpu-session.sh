@@ -29,6 +29,13 @@ sweep() {   # sweep CAP_S NAME FILE [extra args]
   echo "$name: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
   pack
 }
+bench_binning() {   # bench_binning CAP_S: issue 3's goal cases on this machine's cores, thread scaling
+  timeout "$1" gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real' \
+    --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+    --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
+  echo "bench_binning: rc=$?" >> "$OUT/log.txt"
+  pack
+}
 case "$STAGE" in
   1)   # issues 4, 5, 8
     sweep 230 tiling assets/sweeps/gpu-tiling.json
@@ -39,10 +46,7 @@ case "$STAGE" in
   2)   # issue 7, issue 3's 16-core benchmark, Sponza x every renderer
     sweep 200 thesis assets/sweeps/thesis-appendix2.json --sweep-axis scene=landscape,$SPONZA
     sweep 70 scale assets/sweeps/scale.json
-    timeout 70 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real' \
-      --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
-      --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
-    echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+    bench_binning 70
     t0=$SECONDS
     RENDERERS="forward tiled-cpu tiled-gpu tiled-gpu-atomic deferred tiled-deferred clustered" LIGHTS="256 1024 4096" \
       SCENES=sponza LAYOUTS=compact timeout 150 scripts/gpu-bench.sh gpurun "$OUT/sponza" $SPONZA 20
@@ -59,10 +63,7 @@ case "$STAGE" in
       --sweep-axis lights=1024,4096,16384 --sweep-axis depth_bounds=off --sweep-axis scene=atrium,$SPONZA
     sweep 40 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
     sweep 40 scale assets/sweeps/scale.json
-    timeout 40 gpurun/bench_binning --benchmark_filter='(thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real' \
-      --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
-      --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
-    echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+    bench_binning 40
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
