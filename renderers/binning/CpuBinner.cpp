@@ -304,6 +304,53 @@ inline uint32_t findNonFull(uint32_t* next, uint32_t x)
     return x;
 }
 
+// Drop, one light over tiles [x0, x1] of one row: stores its id into each tile that has room, in
+// the tile's next slot. Walks x linearly while tiles have room (no load on the loop-carried path)
+// and jumps over runs of full tiles with the union-find `next`; a tile that fills is linked past
+// and reported to onFull().
+template <class OnFull>
+inline void dropIntoRow(uint32_t id, uint32_t x0, uint32_t x1, uint32_t depth, uint32_t* next, uint32_t* cnt,
+                        uint32_t* idx, OnFull&& onFull)
+{
+    for (uint32_t x = findNonFull(next, x0); x <= x1;) {
+        const uint32_t c = cnt[x];
+        if (c >= depth) {
+            x = findNonFull(next, x);
+            continue;
+        }
+        uint32_t* slot = idx + size_t(x) * depth + c;
+        *slot = id;
+        // The tile's next cache line: fetched for writing before the store needs it, so line
+        // misses do not stall the store buffer (the lists far exceed L2).
+        if ((reinterpret_cast<uintptr_t>(slot) & 63) == 0) __builtin_prefetch(slot + 16, 1, 3);
+        cnt[x] = c + 1;
+        if (c + 1 == depth) {
+            next[x] = x + 1;
+            onFull();
+        }
+        ++x;
+    }
+}
+
+// One tile row with no full tile, through an L1-sized scratch (stride `cap` = the row's fullest
+// tile): forEach(put) calls put(id, tx0, tx1) for the row's lights in ascending id, then each
+// tile's list is copied out front to back. cnt (the row's n counts) must start at zero.
+template <class ForEach>
+inline void fillRowViaScratch(std::vector<uint32_t>& scratch, uint32_t n, uint32_t cap, uint32_t depth,
+                              uint32_t* __restrict cnt, uint32_t* list, ForEach&& forEach)
+{
+    growTo(scratch, size_t(n) * cap);
+    uint32_t* __restrict rowLists = scratch.data();
+    forEach([&](uint32_t id, int tx0, int tx1) {
+        for (int x = tx0; x <= tx1; ++x) rowLists[uint32_t(x) * cap + cnt[x]++] = id;
+    });
+    for (uint32_t x = 0; x < n; ++x) {
+        const uint32_t* __restrict src = rowLists + size_t(x) * cap;
+        uint32_t* __restrict dst = list + size_t(x) * depth;
+        for (uint32_t k = 0, c = cnt[x]; k < c; ++k) dst[k] = src[k];
+    }
+}
+
 }  // namespace
 
 // ---- Impl -------------------------------------------------------------------------------
@@ -481,18 +528,9 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
         if (maxCand <= depth && sumCand >= uint64_t(SWEEP_MIN_MEAN) * n) {
             // No tile of the row is full, lists dense: fill an L1-sized scratch (stride = the
             // fullest tile), copy each list out front to back (sweepBand's reasoning).
-            growTo(s.act, size_t(n) * maxCand);
-            uint32_t* __restrict rowLists = s.act.data();
-            uint32_t* __restrict cnt = count;
-            for (uint32_t e = e0; e < e1; ++e) {
-                const RowEntry r = rl[e];
-                for (int x = r.tx0; x <= r.tx1; ++x) rowLists[uint32_t(x) * maxCand + cnt[x]++] = r.id;
-            }
-            for (uint32_t x = 0; x < n; ++x) {
-                const uint32_t* __restrict src = rowLists + size_t(x) * maxCand;
-                uint32_t* __restrict dst = indices + size_t(x) * depth;
-                for (uint32_t k = 0, c = cnt[x]; k < c; ++k) dst[k] = src[k];
-            }
+            fillRowViaScratch(s.act, n, maxCand, depth, count, indices, [&](auto&& put) {
+                for (uint32_t e = e0; e < e1; ++e) put(rl[e].id, rl[e].tx0, rl[e].tx1);
+            });
         } else {
             // Lights in ascending id into the tiles that still have room; runs of full tiles
             // are jumped with the union-find "next non-full".
@@ -501,17 +539,7 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
             for (uint32_t e = e0; e < e1; ++e) {
                 const RowEntry r = rl[e];
                 if (r.tx0 > r.tx1) continue;
-                for (uint32_t x = findNonFull(s.next.data(), uint32_t(r.tx0)); x <= uint32_t(r.tx1);) {
-                    const uint32_t c = count[x];
-                    if (c >= depth) {
-                        x = findNonFull(s.next.data(), x);
-                        continue;
-                    }
-                    indices[size_t(x) * depth + c] = r.id;
-                    count[x] = c + 1;
-                    if (c + 1 == depth) s.next[x] = x + 1;
-                    ++x;
-                }
+                dropIntoRow(r.id, uint32_t(r.tx0), uint32_t(r.tx1), depth, s.next.data(), count, indices, [] {});
             }
         }
         for (uint32_t x = 0; x < n; ++x) {
@@ -653,15 +681,6 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
             ++bandCounts[b];
 }
 
-inline uint32_t findLive(uint32_t* next, uint32_t x)
-{
-    while (next[x] != x) {
-        next[x] = next[next[x]];
-        x = next[x];
-    }
-    return x;
-}
-
 void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
 {
     const TileGrid& g = f.grid;
@@ -738,20 +757,10 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
         uint32_t* list = out.indices.data() + size_t(r0 + yy) * n * depth;
         std::fill(count, count + n, 0u);
         if (cap == 0) continue;
-        growTo(s.act, size_t(n) * cap);
-        uint32_t* __restrict rowLists = s.act.data();
-        uint32_t* __restrict cnt = count;
-        for (uint32_t e = 0; e < e1 - e0; ++e) {
-            const TileRect l = br[e];
-            if (l.ty0 > y || l.ty1 < y) continue;
-            const uint32_t id = l.id;
-            for (uint32_t x = uint32_t(l.tx0), x1 = uint32_t(l.tx1); x <= x1; ++x) rowLists[x * cap + cnt[x]++] = id;
-        }
-        for (uint32_t x = 0; x < n; ++x) {
-            const uint32_t* __restrict src = rowLists + size_t(x) * cap;
-            uint32_t* __restrict dst = list + size_t(x) * depth;
-            for (uint32_t k = 0, c = cnt[x]; k < c; ++k) dst[k] = src[k];
-        }
+        fillRowViaScratch(s.act, n, cap, depth, count, list, [&](auto&& put) {
+            for (uint32_t e = 0; e < e1 - e0; ++e)
+                if (br[e].ty0 <= y && br[e].ty1 >= y) put(br[e].id, br[e].tx0, br[e].tx1);
+        });
     }
 }
 
@@ -782,30 +791,10 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
         const TileRect l = br[e];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
         const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
-        for (uint32_t y = findLive(rowNext, y0); y <= y1; y = findLive(rowNext, y + 1)) {
-            uint32_t* nx = next + y * stride;
-            uint32_t* cnt = count + y * n;
-            uint32_t* idx = indices + size_t(y) * n * depth;
-            // Walk x linearly while tiles have room (no load on the loop-carried path); jump
-            // over runs of full tiles with the union-find.
-            for (uint32_t x = findLive(nx, x0); x <= x1;) {
-                const uint32_t c = cnt[x];
-                if (c >= depth) {
-                    x = findLive(nx, x);
-                    continue;
-                }
-                uint32_t* slot = idx + size_t(x) * depth + c;
-                *slot = l.id;
-                // The tile's next cache line: fetched for writing before the store needs it,
-                // so line misses do not stall the store buffer (the lists far exceed L2).
-                if ((reinterpret_cast<uintptr_t>(slot) & 63) == 0) __builtin_prefetch(slot + 16, 1, 3);
-                cnt[x] = c + 1;
-                if (c + 1 == depth) {
-                    nx[x] = x + 1;
-                    if (++rowFull[y] == n) rowNext[y] = y + 1;
-                }
-                ++x;
-            }
+        for (uint32_t y = findNonFull(rowNext, y0); y <= y1; y = findNonFull(rowNext, y + 1)) {
+            dropIntoRow(l.id, x0, x1, depth, next + y * stride, count + y * n, indices + size_t(y) * n * depth, [&] {
+                if (++rowFull[y] == n) rowNext[y] = y + 1;   // the row is full: later lights skip it
+            });
         }
     }
 }
