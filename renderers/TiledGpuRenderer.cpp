@@ -46,11 +46,13 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
       mClamp("tile counter clamp (atomic)", {{GL_COMPUTE_SHADER, "tiled/tile_clamp.comp"}}),
       mDepthSS("tile depth bounds", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
       mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}),
-      mJoin("coarse tile headers (join the chunks)", {{GL_COMPUTE_SHADER, "tiled/tile_coarse_headers.comp"}}) {
+      mJoin("coarse tile headers (join the chunks)", {{GL_COMPUTE_SHADER, "tiled/tile_coarse_headers.comp"}}),
+      mRectScan("tile counts from the light rects (2D prefix sum)", {{GL_COMPUTE_SHADER, "tiled/tile_rect_counts.comp"}}) {
     mShade.build();
     if (mMode == Mode::Ordered) {
         mLightsProg.build();
         mJoin.build();
+        mRectScan.build();
     }
     mCull.build();
     mScan.build();
@@ -72,16 +74,18 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     mCoarseTileBytes = 16;
     // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
     if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
+    // Benchmark hook: TILELAB_RECT_COUNTS=0 counts by testing every candidate (the A/B baseline).
+    if (const char* e = std::getenv("TILELAB_RECT_COUNTS")) mRectCountsAllowed = std::string(e) != "0";
 }
 
 TiledGpuRenderer::~TiledGpuRenderer() = default;
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS, &mJoin};
+    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS, &mJoin, &mRectScan};
     for (gl::Program* p : programs) {
         if (p == &mClamp && mMode != Mode::Atomic) continue;
-        if ((p == &mLightsProg || p == &mJoin) && mMode != Mode::Ordered) continue;
+        if ((p == &mLightsProg || p == &mJoin || p == &mRectScan) && mMode != Mode::Ordered) continue;
         if (force) p->build();
         else r |= p->reloadIfChanged();
     }
@@ -92,7 +96,7 @@ std::string TiledGpuRenderer::shaderErrors() const {
     std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError() +
                     mDepthSS.lastError() + mDepthMS.lastError();
     if (mMode == Mode::Atomic) e += mClamp.lastError();
-    else e += mLightsProg.lastError() + mJoin.lastError();
+    else e += mLightsProg.lastError() + mJoin.lastError() + mRectScan.lastError();
     return e;
 }
 
@@ -140,6 +144,8 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mDepthMode = parseDepthMode(s.depthBounds);
     mTransparentLists = mDepthMode != TL_DEPTHB_OFF && s.transparency && ctx.scene.hasTransparent();
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
+    // Transparent lists exist only with depth bounds on, so with them off the opaque set is the only one.
+    mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsAllowed;
     const uint32_t tiles = mGrid.tileCount();
     const std::string n = name();
     const bool cursors = mUnbounded && mMode == Mode::Atomic;
@@ -157,6 +163,7 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     if (mTransparentLists) configureSet(mTransparent, tiles, guess, mUnbounded, cursors, n + ": transparent tile");
     if (mMode == Mode::Ordered)
         gl::growBuffer(mLightRecords, mLightRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, (n + ": light records").c_str());
+    if (mRectCounts) gl::growBuffer(mRectDiff, mRectDiffBytes, size_t(tiles) * 4, (n + ": light rect difference grid").c_str());
     if (mDepthMode != TL_DEPTHB_OFF) gl::growBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
     if (mTwoLevel) {
         mCoarseX = divUp(mGrid.tilesX, TL_COARSE_FACTOR);
@@ -182,6 +189,7 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mCoarseTiles.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mCoarse.indices.id());
     if (mLightRecords) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHT_RECORDS, mLightRecords.id());
+    if (mRectDiff) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_RECT_COUNTS, mRectDiff.id());
     gl::setUniform(program, "uBounds", mBounds);
     gl::setUniform(program, "uDepth", mDepth);
     gl::setUniform(program, "uPass", pass);
@@ -191,6 +199,9 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     gl::setUniform(program, "uScanTiles", level == TL_LEVEL_COARSE ? mCoarseX * mCoarseY * mCoarseChunks : 0u);
     gl::setUniform(program, "uCoarseGrid", mCoarseX, mCoarseY);
     gl::setUniform(program, "uCoarseChunks", mCoarseChunks);
+    // The opaque set's tiles (not the coarse entries), when this frame has the exact counts.
+    const bool exact = mRectCounts && &set == &mOpaque && level != TL_LEVEL_COARSE && depthMode == TL_DEPTHB_OFF;
+    gl::setUniform(program, "uRectCounts", exact ? 1u : 0u);
     glUseProgram(program);
 }
 
@@ -261,9 +272,19 @@ void TiledGpuRenderer::buildCoarse() {
         bindCullBuffers(mJoin.id(), TL_PASS_COUNT, mCoarse, TL_DEPTHB_OFF, TL_LEVEL_COARSE);
         glDispatchCompute(divUp(mCoarseX * mCoarseY, 64), 1, 1);
     }
-    // The coarse count pass counted the visible lights (coarse tile 0 sees all of them).
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-    glCopyNamedBufferSubData(mCoarse.stats.id(), mOpaque.stats.id(), 0, 0, 4);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+}
+
+// Depth bounds off: every tile's exact count from the light rects tile_lights.comp added to the
+// difference grid — a prefix sum along the rows, then along the columns into mOpaque.counts.
+void TiledGpuRenderer::rectCounts() {
+    gl::DebugGroup g("tile counts from the light rects (2D prefix sum)");
+    bindCullBuffers(mRectScan.id(), TL_PASS_COUNT, mOpaque, TL_DEPTHB_OFF, TL_LEVEL_ONE);
+    gl::setUniform(mRectScan.id(), "uRectAxis", 0u);
+    glDispatchCompute(mGrid.tilesY, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    gl::setUniform(mRectScan.id(), "uRectAxis", 1u);
+    glDispatchCompute(mGrid.tilesX, 1, 1);
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 }
 
@@ -275,7 +296,7 @@ void TiledGpuRenderer::cullOrderedSet(ListSet& set, uint32_t depthMode, uint32_t
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
         return;
     }
-    {
+    if (!(mRectCounts && &set == &mOpaque)) {   // else rectCounts() wrote the counts
         gl::DebugGroup g("cull: ordered count");
         bindCullBuffers(p, TL_PASS_COUNT, set, depthMode, level);
         glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
@@ -291,11 +312,15 @@ void TiledGpuRenderer::cullOrderedSet(ListSet& set, uint32_t depthMode, uint32_t
 
 void TiledGpuRenderer::cullOrdered(FrameContext& ctx) {
     {
-        gl::DebugGroup g("light records (rect, depth per light)");
-        bindCullBuffers(mLightsProg.id(), TL_PASS_DROP, mOpaque, TL_DEPTHB_OFF, TL_LEVEL_ONE);
-        glDispatchCompute(divUp(std::max<uint32_t>(ctx.lightCount, 1), 64), 1, 1);
+        gl::DebugGroup g(mRectCounts ? "light records (rect, depth per light; rects into the difference grid)"
+                                     : "light records (rect, depth per light)");
+        if (mRectCounts) gl::clearBufferWords(mRectDiff.id(), size_t(mGrid.tileCount()) * 4);
+        // Binds the opaque set: the visible-light count goes to its stats.
+        bindCullBuffers(mLightsProg.id(), TL_PASS_DROP, mOpaque, mDepthMode, TL_LEVEL_ONE);
+        glDispatchCompute(divUp(std::max<uint32_t>(ctx.lightCount, 1), TL_LIGHTS_GROUP_SIZE), 1, 1);
         glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
     }
+    if (mRectCounts) rectCounts();
     const uint32_t level = mTwoLevel ? TL_LEVEL_FINE : TL_LEVEL_ONE;
     if (mTwoLevel) buildCoarse();
     {
@@ -349,7 +374,8 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
     ctx.timers.tiling.begin(ctx.frameIndex);
     for (ListSet* s : {&mOpaque, &mTransparent, &mCoarse}) gl::clearBufferWords(s->stats.id(), 16);
-    bool ok = mCull.valid() && mScan.valid() && (mMode == Mode::Ordered ? mLightsProg.valid() && mJoin.valid() : mClamp.valid());
+    bool ok = mCull.valid() && mScan.valid() &&
+              (mMode == Mode::Ordered ? mLightsProg.valid() && mJoin.valid() && mRectScan.valid() : mClamp.valid());
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
         if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx);

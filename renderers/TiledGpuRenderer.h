@@ -45,6 +45,14 @@
 // cost goes from tiles x lights to coarseTiles x lights + tiles x (lights per coarse tile).
 // The environment variable TILELAB_TWO_LEVEL_THRESHOLD overrides the threshold (benchmarks).
 //
+// Exact counts (ordered mode, depth bounds off): with no depth test a tile's hits are exactly the
+// lights whose tile rect covers it, so tile_lights.comp also adds each rect to a 2D difference
+// grid and tile_rect_counts.comp sums it (two prefix-sum dispatches) into every tile's count.
+// The cull then stops once a tile has its min(count, depth) ids and takes the dropped count from
+// it; unbounded lists skip their count pass. Saturated tiles no longer test every remaining
+// candidate only to count it. Lists and dropped counts are the same as without (a test checks);
+// TILELAB_RECT_COUNTS=0 turns them off (benchmarks).
+//
 // Unbounded lists have a GPU-side capacity (no CPU readback in the frame): a tile that
 // would run past it keeps what fits and counts the rest as dropped; the capacity grows
 // from the delayed readback of the frame's total.
@@ -88,6 +96,9 @@ public:
     void setTwoLevelThreshold(uint32_t lights) { mTwoLevelThreshold = lights; }
     uint32_t twoLevelThreshold() const { return mTwoLevelThreshold; }
     bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
+    // Test hook: off = count the hits by testing every candidate (the path depth bounds use).
+    void setRectCounts(bool on) { mRectCountsAllowed = on; }
+    bool usedRectCounts() const { return mRectCounts; }   // in the last frame
     // Overflow-safety test hook: every index list (opaque, transparent, coarse) gets `words`
     // extra words past its capacity, filled with GUARD_WORD before the culling; guardIntact()
     // says whether the last frame left them all untouched (a synchronous readback).
@@ -134,11 +145,12 @@ private:
     void scanTiles(const ListSet& set, uint32_t level);
     void queueReadback();
     void collectReadback(FrameContext& ctx);
+    void rectCounts();
     void bindCullBuffers(GLuint program, uint32_t pass, const ListSet& set, uint32_t depthMode, uint32_t level) const;
 
     Mode mMode;
     ScenePasses mPasses;
-    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS, mJoin;
+    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS, mJoin, mRectScan;
     // Per-frame configuration (from Settings and the viewport).
     binning::TileGrid mGrid;
     uint32_t mBounds = 0;          // TL_BOUNDS_*
@@ -146,6 +158,8 @@ private:
     uint32_t mDepthMode = 0;       // TL_DEPTHB_OFF / _MINMAX / _BITMASK
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
     bool mTwoLevel = false;        // two-level culling this frame
+    bool mRectCounts = false;      // exact per-tile counts from the rects this frame
+    bool mRectCountsAllowed = true;
     uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
     uint32_t mGuardWords = 0, mCapacityLimit = 0;
     uint64_t mSyncKey = ~uint64_t(0);   // what the unbounded capacities were last synced for
@@ -161,6 +175,8 @@ private:
     ListSet mOpaque, mTransparent, mCoarse;
     gl::Buffer mLightRecords;      // ordered: per light uvec4(tile rect, view distance, radius)
     size_t mLightRecordBytes = 0;
+    gl::Buffer mRectDiff;          // ordered, depth bounds off: per tile, the rects' 2D difference grid
+    size_t mRectDiffBytes = 0;
     gl::Buffer mTileDepth;         // per tile uvec4(zmin bits, zmax bits, mask, 0)
     size_t mTileDepthBytes = 0;
     gl::ReadbackRing mReadback{std::string(name()) + ": stats readback"};

@@ -14,6 +14,11 @@
 //   TL_PASS_FILL        unbounded pass 3: write at the scanned header offset, up to its count
 // Depth bounds (uDepthMode, tile_cull_common.glsl): a light that hits the tile's rect must
 // also pass depthBoundsPass() against tile_depth.comp's range / mask.
+// Exact counts (uRectCounts, depth bounds off; fine and one-level tiles): tileCounts[t] already
+// holds the tile's hit count (tile_rect_counts.comp), so the tile stops testing once it has
+// written min(count, room) ids, and drop / importance take their total from it instead of
+// testing the rest of the lights only to count them. Unbounded lists skip the count pass.
+// The visible-light count is tile_lights.comp's.
 // Two levels (uLevel, for many lights; see TiledGpuRenderer.h):
 //   TL_LEVEL_ONE     the workgroup's tile tests all lights
 //   TL_LEVEL_COARSE  the workgroup is (coarse tile = TL_COARSE_FACTOR^2 fine tiles, chunk of
@@ -32,7 +37,7 @@ layout(local_size_x = TL_CULL_GROUP_SIZE) in;
 
 layout(std430, binding = 1) buffer TileHeaderBlock { GpuTileHeader tileHeaders[]; };
 layout(std430, binding = 2) writeonly buffer TileIndexBlock { uint tileIndices[]; };
-layout(std430, binding = 5) writeonly buffer TileCountBlock { uint tileCounts[]; };
+layout(std430, binding = 5) buffer TileCountBlock { uint tileCounts[]; };
 layout(std430, binding = 7) readonly buffer CoarseHeaderBlock { GpuTileHeader coarseHeaders[]; };
 layout(std430, binding = 8) readonly buffer CoarseIndexBlock { uint coarseIndices[]; };
 layout(std430, binding = 12) readonly buffer LightRecordBlock { uvec4 lightRecords[]; };   // tile_lights.comp
@@ -44,7 +49,6 @@ shared uint sIds[N];
 shared uint sScan[N];
 shared uint sHist[256];
 shared uint sSel[2];
-shared uint sVisible;
 shared uint sHitW[N / 32u];   // one batch's hit flags, a bit per thread
 shared uint sTail;
 
@@ -116,9 +120,8 @@ bool testRecord(uvec4 rec, uvec4 range, uint t) {
     return hit;
 }
 
-bool testStaged(uvec4 range, uint t, out bool visible, out uint impBits) {
+bool testStaged(uvec4 range, uint t, out uint impBits) {
     uvec4 rec = sRec[gl_LocalInvocationID.x];
-    visible = rec.x != TL_RECORD_CULLED;
     bool hit = testRecord(rec, range, t);
     impBits = 0u;
     if (hit && uPass == TL_PASS_IMPORTANCE) {
@@ -138,7 +141,6 @@ void main() {
     uint t;
     uvec4 range;   // fine tiles x0, y0, x1, y1 this workgroup covers
     uint lightCount = uFrame.counts.x;   // from here on: the number of source entries
-    bool firstTile;   // counts the visible lights: a workgroup that sees all lights (coarse: its chunk)
     if (uLevel == TL_LEVEL_COARSE) {
         // Workgroup (coarse tile c, chunk j): lights j*TL_COARSE_CHUNK.. into entry c * chunks + j,
         // so the scan over entries lays each coarse tile's chunks out one after the other.
@@ -148,11 +150,9 @@ void main() {
         range = uvec4(f0, min(f0 + uvec2(TL_COARSE_FACTOR - 1u), uvec2(tilesX(), tilesY()) - 1u));
         gSrcBase = j * TL_COARSE_CHUNK;
         lightCount = min(TL_COARSE_CHUNK, lightCount - min(gSrcBase, lightCount));
-        firstTile = c == 0u;
     } else {
         t = tile.y * tilesX() + tile.x;
         range = uvec4(tile, tile);
-        firstTile = t == 0u && uLevel == TL_LEVEL_ONE;
     }
     if (uLevel == TL_LEVEL_FINE) {
         uvec4 ch = coarseHeaders[(tile.y / TL_COARSE_FACTOR) * uCoarseGrid.x + tile.x / TL_COARSE_FACTOR].data;
@@ -170,39 +170,37 @@ void main() {
         offset = h.x;
         room = h.y;
     }
-    if (lid == 0u) {
-        sVisible = 0u;
-        sTail = 0u;
-    }
+    if (lid == 0u) sTail = 0u;
+    bool exact = uRectCounts != 0u && uLevel != TL_LEVEL_COARSE;
+    uint known = exact ? tileCounts[t] : 0u;   // the tile's hit count, when exact
     uint base = 0u;   // hits in earlier batches (uniform across the group)
-    // Batches that write ids: until the list is full (count pass: none). Then only counting is
-    // left (drop: the dropped count; importance: the total that decides the selection below;
-    // fill: nothing), so the rest runs without staging or barriers.
+    // Batches that write ids: until the list is full (count pass: none) or, with exact counts,
+    // every hit is found. Then only counting is left (drop: the dropped count; importance: the
+    // total that decides the selection below; fill: nothing), so the rest runs without staging
+    // or barriers — and with exact counts not at all.
     uint b = 0u;
-    bool writing = uPass != TL_PASS_COUNT && room > 0u;
+    uint want = exact ? min(room, known) : room;
+    bool writing = uPass != TL_PASS_COUNT && want > 0u;
     for (; writing && b < lightCount; b += N) {
         uint k = b + lid;
         uint id = stage(k, lightCount);
-        bool hit = false, visible = false;
+        bool hit = false;
         uint bits;
-        if (k < lightCount) hit = testStaged(range, t, visible, bits);
-        if (visible && firstTile) atomicAdd(sVisible, 1u);   // shared memory only
+        if (k < lightCount) hit = testStaged(range, t, bits);
         uint total;
         uint rank = hitRank(hit, total);
         if (hit && base + rank < room) tileIndices[offset + base + rank] = id;
         base += total;
-        writing = base < room;
+        writing = base < want;
     }
-    if (uPass != TL_PASS_FILL && b < lightCount) {
-        uint hits = 0u, vis = 0u;
-        for (uint k = b + lid; k < lightCount; k += N) {
-            uvec4 rec = lightRecords[sourceId(k)];
-            vis += rec.x != TL_RECORD_CULLED ? 1u : 0u;
-            hits += testRecord(rec, range, t) ? 1u : 0u;
-        }
+    if (exact) {
+        base = known;
+    } else if (uPass != TL_PASS_FILL && b < lightCount) {
+        uint hits = 0u;
+        for (uint k = b + lid; k < lightCount; k += N)
+            hits += testRecord(lightRecords[sourceId(k)], range, t) ? 1u : 0u;
         barrier();
         if (hits != 0u) atomicAdd(sTail, hits);
-        if (firstTile && vis != 0u) atomicAdd(sVisible, vis);
         barrier();
         base += sTail;
     }
@@ -216,9 +214,8 @@ void main() {
             for (uint b = 0u; b < lightCount; b += N) {
                 uint k = b + lid;
                 stage(k, lightCount);
-                bool visible;
                 uint bits;
-                if (k < lightCount && testStaged(range, t, visible, bits) && (bits & mask) == prefix)
+                if (k < lightCount && testStaged(range, t, bits) && (bits & mask) == prefix)
                     atomicAdd(sHist[(bits >> uint(shift)) & 255u], 1u);
                 barrier();
             }
@@ -243,9 +240,9 @@ void main() {
         for (uint b = 0u; b < lightCount; b += N) {
             uint k = b + lid;
             uint id = stage(k, lightCount);
-            bool visible, hit = false;
+            bool hit = false;
             uint bits = 0u;
-            if (k < lightCount) hit = testStaged(range, t, visible, bits);
+            if (k < lightCount) hit = testStaged(range, t, bits);
             bool above = hit && bits > prefix;
             bool eq = hit && bits == prefix;
             uint eqTotal, keptTotal;
@@ -264,10 +261,6 @@ void main() {
             tileHeaders[t].data = uvec4(offset, kept, base - kept, 0u);
         } else if (uPass == TL_PASS_COUNT) {
             tileCounts[t] = base;
-        }
-        if (firstTile && uPass != TL_PASS_FILL) {
-            if (uLevel == TL_LEVEL_COARSE) atomicAdd(cullStats.x, sVisible);   // one per chunk
-            else cullStats.x = sVisible;
         }
     }
 }

@@ -14,12 +14,15 @@ TL_CONST uint TL_SSBO_TILE_CURSORS = 6u;   // per tile: fill cursor (atomic unbo
 TL_CONST uint TL_SSBO_COARSE_HEADERS = 7u; // two-level: per coarse tile (offset, count, dropped, -)
 TL_CONST uint TL_SSBO_COARSE_INDICES = 8u; // two-level: coarse tiles' light lists (ascending ids)
 TL_CONST uint TL_SSBO_LIGHT_RECORDS = 12u; // ordered tiler: per light uvec4 record (tile_lights.comp)
+TL_CONST uint TL_SSBO_RECT_COUNTS = 13u;   // ordered tiler: per tile 2D difference of the light rects (tile_rect_counts.comp)
 // The per-tile depth bounds (gpu_shared.h's TL_SSBO_TILE_DEPTH, slot 3) hold
 // vec4(zmin, zmax, uintBitsToFloat(geometry mask), 0): view distances; zmin > zmax = no geometry.
 
 TL_CONST uint TL_ATOMIC_GROUP_SIZE = 64u;  // threads per workgroup of the one-thread-per-light cull
 TL_CONST uint TL_SCAN_GROUP_SIZE = 1024u;  // the single workgroup of the prefix sum over tiles
 TL_CONST uint TL_CLAMP_GROUP_SIZE = 256u;
+TL_CONST uint TL_RECT_SCAN_GROUP_SIZE = 256u; // threads per row / column of tile_rect_counts.comp
+TL_CONST uint TL_LIGHTS_GROUP_SIZE = 256u; // threads per workgroup of tile_lights.comp
 TL_CONST uint TL_DEPTH_GROUP_SIZE = 256u;  // threads per tile of the depth-bounds reduction
 TL_CONST uint TL_COARSE_FACTOR = 8u;       // two-level: a coarse tile is 8 x 8 fine tiles
 TL_CONST uint TL_COARSE_CHUNK = 4096u;     // two-level: lights per coarse workgroup (a chunk)
@@ -35,6 +38,8 @@ TL_CONST int TL_LOC_LEVEL = 5;             // TL_LEVEL_* (ordered tiler)
 TL_CONST int TL_LOC_SCAN_TILES = 6;        // tile_scan.comp: tiles to scan (0 = the frame's grid)
 TL_CONST int TL_LOC_COARSE_GRID = 7;       // uvec2: coarse tiles in x and y
 TL_CONST int TL_LOC_COARSE_CHUNKS = 10;    // two-level: light chunks per coarse tile
+TL_CONST int TL_LOC_RECT_COUNTS = 11;      // uint: 1 = per-tile counts from the light rects (depth bounds off)
+TL_CONST int TL_LOC_RECT_AXIS = 12;        // tile_rect_counts.comp: 0 = scan the rows, 1 = the columns
 
 // Depth bounds modes of the cull shaders (uDepthMode).
 TL_CONST uint TL_DEPTHB_OFF = 0u;

@@ -7,6 +7,8 @@
 //     banner, whose lists are built without the min bound), MSAA 1 and 4
 //   - two levels (threshold forced low) give lists identical to one level: 20k lights,
 //     160 x 96, drop / unbounded / importance, with and without depth bounds
+//   - the exact per-tile counts from the light rects (depth bounds off) give the lists, dropped
+//     and visible counts of the tested counts, one and two levels
 // Small sizes (160 x 96) and the test room keep llvmpipe fast.
 #include <gtest/gtest.h>
 
@@ -223,6 +225,52 @@ TEST(TwoLevel, ListsIdenticalToOneLevel) {
         std::printf("[ 2-level  ] %s: %llu entries identical (%.2f s)\n", what.c_str(), (unsigned long long)one.totalRefs(),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
+}
+
+// Exact counts from the light rects (depth bounds off): the cull stops once a tile has found its
+// hits and takes the dropped count from the rect sums. Against the tested counts (the hook turns
+// them off): identical lists, dropped counts and visible-light counts, one and two levels, drop
+// (saturating), importance and unbounded.
+TEST(TwoLevel, RectCountsGiveTheTestedLists) {
+    Settings s = test::tilerSettings("tiled-gpu");
+    s.lights = 6000;
+    auto lights = test::roomLights(6000, 31, 0.3f, 1.5f, LightDistribution::Clusters);
+    test::TestLab room(s, true);
+    struct Case { const char* overflow; int depth; int tile; };
+    const Case cases[] = {{"drop", 24, 8}, {"importance", 16, 16}, {"unbounded", 4096, 13}};
+    for (const Case& c : cases) {
+        s.overflow = c.overflow;
+        s.tileDepth = c.depth;
+        s.tileSize = c.tile;
+        room.set(s, lights, nullptr);
+        ASSERT_NE(gpuOf(room.lab), nullptr);
+        TiledGpuRenderer& g = *gpuOf(room.lab);
+        for (uint32_t threshold : {0xffffffffu, 1000u}) {
+            const std::string what = std::string(c.overflow) + " D=" + std::to_string(c.depth) + " S=" + std::to_string(c.tile) +
+                                     (threshold == 1000u ? " two levels" : " one level");
+            g.setTwoLevelThreshold(threshold);
+            g.setRectCounts(false);
+            binning::TileLists tested = room.renderLists();
+            EXPECT_FALSE(g.usedRectCounts());
+            g.setRectCounts(true);
+            binning::TileLists summed = room.renderLists();
+            EXPECT_TRUE(g.usedRectCounts());
+            EXPECT_EQ(g.usedTwoLevel(), threshold == 1000u);
+            ASSERT_GT(tested.totalRefs(), 0u) << what;
+            if (std::string(c.overflow) != "unbounded") {
+                EXPECT_GT(tested.droppedRefs(), 0u) << what << ": should overflow";
+            }
+            EXPECT_EQ(tested.visibleLights, summed.visibleLights) << what;
+            test::expectIdenticalLists(tested, summed, what);
+        }
+        g.setTwoLevelThreshold(TiledGpuRenderer::TWO_LEVEL_THRESHOLD);
+    }
+    // With depth bounds on, the counts depend on the depth test: no rect counts.
+    s.overflow = "drop";
+    s.depthBounds = "minmax";
+    room.set(s, lights, nullptr);
+    room.renderLists();
+    EXPECT_FALSE(gpuOf(room.lab)->usedRectCounts());
 }
 
 // Coarse lists past their capacity (large lights: every light in every coarse tile, more
