@@ -476,13 +476,14 @@ std::string measurementKey(const Settings& s) {
     const Settings d;
     c.vsync = d.vsync;
     c.frames = d.frames;
-    // Renderers without tiles, or with a tiling of their own (tiled-deferred), ignore the Tiling group.
+    // Renderers without tiles, or with a tiling of their own (tiled-deferred), ignore the Tiling group
+    // (depth_bounds: those that read it, rendererTiling's depthBounds).
     const RendererTiling t = rendererTiling(s.renderer);
     for (const SettingsField& f : settingsFields()) {
         const std::string key = f.key, g = f.group;
-        bool ignored = (!t.tiles && g == "Tiling") || (!t.clusters && g == "Clustered") ||
-                       (!t.cpuTiler && !s.compareTilers && (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads")) ||
-                       (t.clusters && key == "depth_bounds");   // clusters are its depth bounds
+        bool ignored = key == "depth_bounds" ? !t.depthBounds
+                                             : (!t.tiles && g == "Tiling") || (!t.clusters && g == "Clustered") ||
+                                                   (!t.cpuTiler && !s.compareTilers && (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads"));
         if (ignored && key != "tile_memory_budget_mb") std::visit([&](auto m) { c.*m = d.*m; }, f.member);
     }
     return toJson(c).dump();

@@ -67,6 +67,7 @@ public:
     void bindTextures() const;
     GLuint lightingFbo() const { return mLightFbo.id(); }
     GLuint hdrColor() const { return mHdrColor; }
+    GLuint depthTexture() const { return mDepthStencil.id(); }   // the geometry pass's depth (window z)
     int samples() const { return mSamples; }
     bool reload(bool force);
     std::string errors() const;

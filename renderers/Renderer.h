@@ -75,6 +75,7 @@ struct RendererTiling {
     uint32_t fixedTileSize = 0; // nonzero: its lists use this tile size, whatever tile_size says
     bool unbounded = false;     // its lists never cap (tile_depth and overflow ignored)
     bool cpuTiler = false;      // reads cpu_tiler / cpu_layout / cpu_threads
+    bool depthBounds = false;   // reads depth_bounds (its lists cull by tile depth ranges)
 };
 // Unknown names: all false (makeRenderer reports them).
 RendererTiling rendererTiling(const std::string& name);

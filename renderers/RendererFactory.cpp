@@ -24,6 +24,9 @@ RendererTiling rendererTiling(const std::string& name) {
         t.fixedTileSize = gpu::TL_DEFERRED_TILE;
         t.unbounded = true;
     }
+    // The GPU tilers' lists, and tiled-deferred's candidates (clusters are their own depth bounds).
+    // (tiled-cpu: its GPU shadow tiler under compare_tilers reads them.)
+    t.depthBounds = (t.tiles && !t.clusters) || name == "tiled-deferred";
     return t;
 }
 

@@ -43,23 +43,29 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
     }
     mNotice.clear();
     mNoticePrinted = false;
-    {
-        // Candidate lists: tiled-gpu's culling on this renderer's own 16 px grid, unbounded.
+    // Candidate lists: tiled-gpu's culling on this renderer's own 16 px grid, unbounded. With
+    // depth_bounds minmax / bitmask they also cull by each tile's depth range in the G-buffer, so
+    // they run after the geometry pass; off: before it, from the light rects alone.
+    const bool depthBounded = ctx.settings.depthBounds == "minmax" || ctx.settings.depthBounds == "bitmask";
+    auto candidates = [&](GLuint depthTexture) {
         Settings s = ctx.settings;
         s.tileSize = int(TL_DEFERRED_TILE);
         s.overflow = "unbounded";
-        s.depthBounds = "off";
+        s.depthBounds = depthBounded ? ctx.settings.depthBounds : "off";
+        s.transparency = false;   // the transparent pass shades with all lights, no lists of its own
         s.bounds = "sphere";   // conservative: the naive corner method would lose lights at the near plane
         FrameContext c{s, ctx.scene, ctx.targets, ctx.view, ctx.proj, ctx.eye, ctx.frameUbo, ctx.lightSsbo,
                        ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers};
-        mCandidates.cullOnly(c);
+        mCandidates.cullOnly(c, depthTexture);
         // A capacity overflow only makes those tiles test all lights: the image loses nothing.
         ctx.stats.droppedRefs = 0;
         ctx.stats.saturatedTiles = 0;
-    }
+    };
+    if (!depthBounded) candidates(0);
     mGBuffer.ensure(ctx.targets);
     beginScenePasses(ctx);
     mGBuffer.geometryPass(ctx);
+    if (depthBounded) candidates(mGBuffer.depthTexture());
     ctx.timers.shading.begin(ctx.frameIndex);
     {
         gl::DebugGroup c("tiled cull + shade (compute)");

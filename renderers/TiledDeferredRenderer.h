@@ -5,17 +5,19 @@
 // RGBA16F write per light and sample), one 16 x 16 workgroup per tile culls the lights against
 // the tile's frustum and min/max depth (from the G-buffer, in shared memory), shades each
 // sample once with all of its lights in fp32 and writes it once. The candidates per tile come
-// from tiled-gpu's culling (an inner TiledGpuRenderer, cullOnly: 16 px tiles, unbounded lists,
-// no depth bounds; one or two levels, so 1M lights cost coarse tiles x lights, not tiles x lights);
+// from tiled-gpu's culling (an inner TiledGpuRenderer, cullOnly: 16 px tiles, unbounded lists;
+// one or two levels, so 1M lights cost coarse tiles x lights, not tiles x lights; depth_bounds off:
+// from the light rects, before the G-buffer; minmax / bitmask: after the geometry pass, also culled
+// by each tile's depth range in the G-buffer depth, so far fewer candidates per tile);
 // the compute pass then tests its tile's candidates against the tile's frustum and real depth range
 // (from the G-buffer) and shades. A tile whose candidate list ran past the list capacity (the
 // capacity grows from a delayed readback) tests all lights instead, so no light is ever lost.
 //   shaders/deferred/tiled_deferred.comp has the details; the tile size is fixed at 16 (the
-//   tile_size and tile_depth settings do not apply); the count overlay and --dump-tiles show the
-//   candidate lists.
+//   tile_size, tile_depth and overflow settings do not apply; depth_bounds does, to the
+//   candidates); the count overlay and --dump-tiles show the candidate lists.
 //
 //   1. candidate lists          timers.tiling (tile_lights / tile_cull compute passes)
-//   2. g-buffer                 timers.depth
+//   2. g-buffer                 timers.depth (depth bounds on: before 1, which reads its depth)
 //   3. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image
 //   4. transparent              forward over ALL lights, blended (inside timers.shading)
 // MSAA: the compute pass reads the multisample G-buffer per sample and writes the hdr colour

@@ -232,7 +232,7 @@ void TiledGpuRenderer::syncCapacity(ListSet& set, uint32_t level) {
     scanTiles(set, level);
 }
 
-void TiledGpuRenderer::depthBounds(FrameContext& ctx) {
+void TiledGpuRenderer::depthBounds(FrameContext& ctx, GLuint depthTexture) {
     gl::DebugGroup g(mDepthMode == TL_DEPTHB_BITMASK ? "tile depth bounds (min/max + 32-cell mask)" : "tile depth bounds (min/max)");
     const gl::Program& p = ctx.targets.samples() > 1 ? mDepthMS : mDepthSS;
     if (!p.valid()) {
@@ -242,7 +242,7 @@ void TiledGpuRenderer::depthBounds(FrameContext& ctx) {
                                   GL_UNSIGNED_INT, full);
         return;
     }
-    glBindTextureUnit(TL_TEX_DEPTH, ctx.targets.hdrDepth());
+    glBindTextureUnit(TL_TEX_DEPTH, depthTexture ? depthTexture : ctx.targets.hdrDepth());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
     gl::setUniform(p.id(), "uDepthMode", mDepthMode);
     p.use();
@@ -368,7 +368,7 @@ void TiledGpuRenderer::cullAtomic(FrameContext& ctx, ListSet& set, uint32_t dept
     }
 }
 
-void TiledGpuRenderer::cull(FrameContext& ctx) {
+void TiledGpuRenderer::cull(FrameContext& ctx, GLuint depthTexture) {
     gl::DebugGroup g("tile culling (compute)");
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
@@ -378,7 +378,7 @@ void TiledGpuRenderer::cull(FrameContext& ctx) {
               (mMode == Mode::Ordered ? mLightsProg.valid() && mJoin.valid() && mRectScan.valid() : mClamp.valid());
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
-        if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx);
+        if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx, depthTexture);
         if (mMode == Mode::Ordered) {
             cullOrdered(ctx);
         } else {
@@ -472,12 +472,12 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     mRendered = true;
 }
 
-void TiledGpuRenderer::cullOnly(FrameContext& ctx) {
-    gl::DebugGroup g("shadow: GPU tiling");
+void TiledGpuRenderer::cullOnly(FrameContext& ctx, GLuint depthTexture) {
+    gl::DebugGroup g("culling only (no shading)");
     mListsValid = false;
     configure(ctx);
     collectReadback(ctx);
-    cull(ctx);
+    cull(ctx, depthTexture);
     queueReadback();
     mRendered = true;
 }

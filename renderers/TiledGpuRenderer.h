@@ -112,9 +112,10 @@ public:
     // the coarse capacity (their fine tiles then tested all lights).
     uint32_t coarseOverflowTiles() const;
     // Only the culling passes (timed into gpu_tiling_ms) into this renderer's own lists, no
-    // shading: the shadow run of the tiler comparison. Depth bounds read the depth buffer the
-    // active renderer's pre-pass left in the targets.
-    void cullOnly(FrameContext& ctx);
+    // shading: the shadow run of the tiler comparison, tiled-deferred's candidates. Depth bounds
+    // read `depthTexture` (window depth, the targets' sample count), or when 0 the depth buffer
+    // the active renderer's pre-pass left in the targets.
+    void cullOnly(FrameContext& ctx, GLuint depthTexture = 0);
 
 private:
     // One set of tile lists and its scratch: the opaque lists, the transparent pass's lists
@@ -135,8 +136,8 @@ private:
 
     void configure(FrameContext& ctx);
     void configureSet(ListSet& set, uint32_t tiles, uint64_t entryGuess, bool unbounded, bool cursors, const std::string& what);
-    void depthBounds(FrameContext& ctx);
-    void cull(FrameContext& ctx);
+    void depthBounds(FrameContext& ctx, GLuint depthTexture);
+    void cull(FrameContext& ctx, GLuint depthTexture = 0);
     void cullOrdered(FrameContext& ctx);
     void cullOrderedSet(ListSet& set, uint32_t depthMode, uint32_t level);
     void buildCoarse();

@@ -8,6 +8,10 @@
 #      benchmark on the machine's cores, Sponza x every renderer, gpu-tile-sizes.json
 #   3: the tilers, 1M lights (tiled-gpu, clustered, tiled-deferred), clustered slice counts, scale,
 #      clustered vs 2D (a re-run after the culling changes of session 3), the CPU binning benchmark
+#   4: session 5: the exact rect counts (tiled-gpu, depth bounds off) A/B against the tested counts
+#      (TILELAB_RECT_COUNTS=0) in one run, 1k..1M lights, both scenes; 1M atrium lights with
+#      tiled-deferred / clustered / tiled-gpu, both ways; tiled-deferred with depth-bounded
+#      candidates at 100k / 1M; a 1M tiled-deferred screenshot
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -64,6 +68,23 @@ case "$STAGE" in
     sweep 40 clustered assets/sweeps/gpu-clustered.json --sweep-axis scene=atrium,$SPONZA
     sweep 40 scale assets/sweeps/scale.json
     bench_binning 40
+    ;;
+  4)
+    sweep 60 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=tiled-deferred,clustered,tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16 \
+      --sweep-axis light_radius=0.5
+    sweep 60 deferred-depth assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=100000,1000000 \
+      --sweep-axis renderer=tiled-deferred --sweep-axis depth_bounds=minmax,bitmask --sweep-axis light_radius=0.5
+    TILELAB_RECT_COUNTS=0 sweep 45 million-tested assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=tiled-deferred,tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16 \
+      --sweep-axis light_radius=0.5
+    sweep 80 tiling assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu,tiled-gpu-atomic \
+      --sweep-axis lights=1024,4096,16384,100000,1000000 --sweep-axis depth_bounds=off,bitmask
+    TILELAB_RECT_COUNTS=0 sweep 50 tiling-tested assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu \
+      --sweep-axis lights=1024,4096,16384,100000,1000000 --sweep-axis depth_bounds=off
+    timeout 40 $BIN --headless --scene atrium --camera bench --renderer tiled-deferred --lights 1000000 --light-radius 0.5 \
+      --frames 6 --screenshot "$OUT/tiled-deferred-1m.png" --timings "$OUT/tiled-deferred-1m.csv" 2>>"$OUT/stderr.txt"
+    echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384

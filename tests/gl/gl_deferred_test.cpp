@@ -129,7 +129,9 @@ TEST(Deferred, TiledDeferredMsaaRefusedWithoutImageSamples) {
 }
 
 // tiled-deferred's candidate lists (tiled-gpu's culling) on every path: one level, two levels,
-// and lists past their capacity (those tiles test all lights): always the forward image.
+// and lists past their capacity (those tiles test all lights), with depth bounds off (from the
+// rects, before the G-buffer) and minmax / bitmask (after it, from its depth; fewer candidates):
+// always the forward image, also at MSAA 4 with depth bounds.
 TEST(Deferred, TiledDeferredCandidatesOnEveryPathGiveForward) {
     Settings s = base(true);
     s.lights = 600;
@@ -142,23 +144,46 @@ TEST(Deferred, TiledDeferredCandidatesOnEveryPathGiveForward) {
     s.tileSize = 32;   // does not apply: tiled-deferred keeps its 16 px tiles (the frame block says so)
     s.overflow = "drop";
     s.tileDepth = 4;
-    test::TestLab t(s, true);
-    t.lab.useLights(lights);
-    auto* r = dynamic_cast<TiledDeferredRenderer*>(&t.lab.renderer());
-    ASSERT_NE(r, nullptr);
-    struct Case { const char* what; uint32_t twoLevelAbove, capacity; bool overflows; };
-    const Case cases[] = {{"one level", 0xffffffffu, 0, false}, {"two levels", 100, 0, false},
-                          {"one level, capacity 300", 0xffffffffu, 300, true}, {"two levels, capacity 300", 100, 300, true}};
-    for (const Case& c : cases) {
-        r->candidates().setTwoLevelThreshold(c.twoLevelAbove);
-        r->candidates().setCapacityLimit(c.capacity);
-        const std::vector<uint8_t> got = t.renderImage();
-        EXPECT_EQ(t.lab.shaderErrors(), "");
-        auto d = test::diffImages(want, got, 1);
-        EXPECT_EQ(d.differing, 0) << c.what << ": max diff " << d.maxDiff;
-        const binning::TileLists* l = r->tileLists();
-        ASSERT_NE(l, nullptr);
-        EXPECT_EQ(l->droppedRefs() > 0, c.overflows) << c.what;
-        EXPECT_EQ(r->candidates().usedTwoLevel(), c.twoLevelAbove == 100u) << c.what;
+    uint64_t offRefs = 0;
+    for (const char* depthBounds : {"off", "minmax", "bitmask"}) {
+        s.depthBounds = depthBounds;
+        test::TestLab t(s, true);
+        t.lab.useLights(lights);
+        auto* r = dynamic_cast<TiledDeferredRenderer*>(&t.lab.renderer());
+        ASSERT_NE(r, nullptr);
+        struct Case { const char* what; uint32_t twoLevelAbove, capacity; bool overflows; };
+        const Case cases[] = {{"one level", 0xffffffffu, 0, false}, {"two levels", 100, 0, false},
+                              {"one level, capacity 300", 0xffffffffu, 300, true}, {"two levels, capacity 300", 100, 300, true}};
+        for (const Case& c : cases) {
+            const std::string what = std::string(c.what) + ", depth bounds " + depthBounds;
+            r->candidates().setTwoLevelThreshold(c.twoLevelAbove);
+            r->candidates().setCapacityLimit(c.capacity);
+            const std::vector<uint8_t> got = t.renderImage();
+            EXPECT_EQ(t.lab.shaderErrors(), "");
+            auto d = test::diffImages(want, got, 1);
+            EXPECT_EQ(d.differing, 0) << what << ": max diff " << d.maxDiff;
+            const binning::TileLists* l = r->tileLists();
+            ASSERT_NE(l, nullptr);
+            EXPECT_EQ(l->droppedRefs() > 0, c.overflows) << what;
+            EXPECT_EQ(r->candidates().usedTwoLevel(), c.twoLevelAbove == 100u) << what;
+            if (c.capacity == 0 && c.twoLevelAbove != 100u) {
+                if (std::string(depthBounds) == "off") offRefs = l->totalRefs();
+                else EXPECT_LT(l->totalRefs(), offRefs) << what << ": depth bounds should remove candidates";
+            }
+        }
     }
+    // MSAA 4 with depth-bounded candidates (the multisample G-buffer depth).
+    s.msaa = 4;
+    s.renderer = "forward";
+    test::TestLab ref4(s, true);
+    ref4.lab.useLights(lights);
+    const std::vector<uint8_t> want4 = ref4.renderImage();
+    s.renderer = "tiled-deferred";
+    s.depthBounds = "bitmask";
+    test::TestLab t4(s, true);
+    t4.lab.useLights(lights);
+    const std::vector<uint8_t> got4 = t4.renderImage();
+    EXPECT_EQ(t4.lab.shaderErrors(), "");
+    auto d4 = test::diffImages(want4, got4, 1);
+    EXPECT_EQ(d4.differing, 0) << "MSAA 4, bitmask: max diff " << d4.maxDiff;
 }
