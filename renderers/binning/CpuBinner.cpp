@@ -305,12 +305,12 @@ inline uint32_t findNonFull(uint32_t* next, uint32_t x)
 }
 
 // Drop, one light over tiles [x0, x1] of one row: stores its id into each tile that has room, in
-// the tile's next slot. Walks x linearly while tiles have room (no load on the loop-carried path)
-// and jumps over runs of full tiles with the union-find `next`; a tile that fills is linked past
-// and reported to onFull().
+// the tile's next slot (tile x's list starts at idx + off[x]). Walks x linearly while tiles have
+// room (no load on the loop-carried path) and jumps over runs of full tiles with the union-find
+// `next`; a tile that fills is linked past and reported to onFull().
 template <class OnFull>
 inline void dropIntoRow(uint32_t id, uint32_t x0, uint32_t x1, uint32_t depth, uint32_t* next, uint32_t* cnt,
-                        uint32_t* idx, OnFull&& onFull)
+                        uint32_t* idx, const uint32_t* off, OnFull&& onFull)
 {
     for (uint32_t x = findNonFull(next, x0); x <= x1;) {
         const uint32_t c = cnt[x];
@@ -318,7 +318,7 @@ inline void dropIntoRow(uint32_t id, uint32_t x0, uint32_t x1, uint32_t depth, u
             x = findNonFull(next, x);
             continue;
         }
-        uint32_t* slot = idx + size_t(x) * depth + c;
+        uint32_t* slot = idx + off[x] + c;
         *slot = id;
         // The tile's next cache line: fetched for writing before the store needs it, so line
         // misses do not stall the store buffer (the lists far exceed L2).
@@ -368,6 +368,10 @@ struct CpuBinner::Impl {
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     uint32_t bandRows = 1, bandCount = 1;
     std::vector<uint32_t> bandStart, bandList;  // rect slots of the lights touching each band
+    std::vector<uint32_t> bandCand;          // per tile: candidates (stored + dropped), countBand
+    std::vector<uint64_t> bandKept, bandOffset;  // per band: ids it stores; where they start
+    std::vector<uint8_t> bandSaturates;      // per band: some tile has more candidates than depth
+    std::atomic<uint32_t> nextFill{0};
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
     // thesis
@@ -392,15 +396,23 @@ struct CpuBinner::Impl {
         out.offset.resize(tiles);
         out.count.resize(tiles);
         out.dropped.resize(tiles);
-        if (options.overflow != OverflowPolicy::Unbounded) out.indices.resize(size_t(tiles) * f.depth);
+        // Fixed layout (offset = tile * depth) except Unbounded and the fast Drop path on plain
+        // rects, which size their compact lists themselves.
+        if (options.overflow != OverflowPolicy::Unbounded && !compactDrop(f)) out.indices.resize(size_t(tiles) * f.depth);
     }
 
+    // The fast Drop path on plain rects (binFastRects): compact lists, tile after tile.
+    bool compactDrop(const FrameCtx& f) const
+    {
+        return options.variant == CpuTilerVariant::Fast && options.overflow == OverflowPolicy::Drop && !f.refine;
+    }
     void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk,
                     uint32_t* bandCounts);
-    void processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
+    void countBand(uint32_t band, Scratch& s, const FrameCtx& f);
+    void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -525,6 +537,8 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
         }
         std::fill(count, count + n, 0u);
         uint32_t* indices = out.indices.data() + size_t(base) * depth;
+        uint32_t* offset = out.offset.data() + base;
+        for (uint32_t x = 0; x < n; ++x) offset[x] = (base + x) * depth;
         if (maxCand <= depth && sumCand >= uint64_t(SWEEP_MIN_MEAN) * n) {
             // No tile of the row is full, lists dense: fill an L1-sized scratch (stride = the
             // fullest tile), copy each list out front to back (sweepBand's reasoning).
@@ -539,13 +553,11 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
             for (uint32_t e = e0; e < e1; ++e) {
                 const RowEntry r = rl[e];
                 if (r.tx0 > r.tx1) continue;
-                dropIntoRow(r.id, uint32_t(r.tx0), uint32_t(r.tx1), depth, s.next.data(), count, indices, [] {});
+                dropIntoRow(r.id, uint32_t(r.tx0), uint32_t(r.tx1), depth, s.next.data(), count, out.indices.data(), offset,
+                            [] {});
             }
         }
-        for (uint32_t x = 0; x < n; ++x) {
-            dropped[x] = cand[x] - count[x];
-            out.offset[base + x] = (base + x) * depth;
-        }
+        for (uint32_t x = 0; x < n; ++x) dropped[x] = cand[x] - count[x];
         break;
     }
     case OverflowPolicy::Unbounded: {
@@ -681,7 +693,10 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
             ++bandCounts[b];
 }
 
-void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+// Pass 1 of a band: candidates per tile, O(1) per light on a 2D difference grid, summed into
+// bandCand before any list is written; the band's kept total (sum of min(candidates, depth): the
+// compact layout's extent) and whether any of its tiles saturates.
+void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
 {
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX, depth = f.depth, stride = n + 1;
@@ -689,17 +704,11 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
     const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
     growTo(s.bandDiff, size_t(nr + 1) * stride);
     growTo(s.col, stride);
-    growTo(s.candTile, size_t(nr) * n);
     int32_t* diff = s.bandDiff.data();
-    uint32_t* cand = s.candTile.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
     const int br0 = int(r0), br1 = int(r1) - 1;
-    // Candidates per tile: O(1) per light on a 2D difference grid, summed up before any list is
-    // written, so the band knows whether any of its tiles saturates.
-    growTo(s.bandRects, e1 - e0);  // the band's rects, gathered once for both passes below
-    TileRect* bandRects = s.bandRects.data();
     for (uint32_t e = e0; e < e1; ++e) {
-        const TileRect l = bandRects[e - e0] = rects[bandList[e]];
+        const TileRect& l = rects[bandList[e]];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
         const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
         diff[y0 * stride + x0] += 1;
@@ -708,59 +717,92 @@ void CpuBinner::Impl::processBand(uint32_t band, Scratch& s, const FrameCtx& f, 
         diff[(y1 + 1) * stride + x1 + 1] += 1;
     }
     uint32_t maxCand = 0;
-    uint64_t sumCand = 0;
-    {
-        int32_t* col = s.col.data();
-        std::fill(col, col + stride, 0);
-        for (uint32_t y = 0; y < nr; ++y) {
-            int32_t run = 0;
-            for (uint32_t x = 0; x < n; ++x) {
-                col[x] += diff[y * stride + x];
-                run += col[x];
-                cand[y * n + x] = uint32_t(run);
-                maxCand = std::max(maxCand, uint32_t(run));
-                sumCand += uint64_t(run);
-            }
-        }
-    }
-    const uint32_t* count = out.count.data() + size_t(r0) * n;
-    // The sweep pays a copy per id; it wins where lists span cache lines (light-major writes then
-    // touch a cold line per id), not on sparse bands (a line per tile either way).
-    if (maxCand <= depth && sumCand >= uint64_t(SWEEP_MIN_MEAN) * nr * n) sweepBand(band, s, f, out);
-    else fillBandSaturated(band, s, f, out);
+    uint64_t kept = 0;
+    int32_t* col = s.col.data();
+    std::fill(col, col + stride, 0);
+    uint32_t* cand = bandCand.data() + size_t(r0) * n;
     for (uint32_t y = 0; y < nr; ++y) {
-        const uint32_t base = (r0 + y) * n;
+        int32_t run = 0;
         for (uint32_t x = 0; x < n; ++x) {
-            out.dropped[base + x] = cand[y * n + x] - count[y * n + x];
-            out.offset[base + x] = (base + x) * depth;
+            col[x] += diff[y * stride + x];
+            run += col[x];
+            cand[y * n + x] = uint32_t(run);
+            maxCand = std::max(maxCand, uint32_t(run));
+            kept += std::min(uint32_t(run), depth);
         }
     }
+    bandKept[band] = kept;
+    bandSaturates[band] = maxCand > depth;
 }
 
-// No tile of the band saturates: per row, the row's lights (ascending id) are appended to the
-// row's tiles in a scratch whose stride is the row's fullest tile (a few KB, stays in L1 across
-// rows), then each tile's list is copied out front to back. The light-major walk straight into
-// the lists touches one cold line per id and tile; this writes each list once, sequentially.
-void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+// Pass 2 of a band, once every band's total is known (bandKept scanned into bandKept offsets):
+// compact offsets for its tiles (row-major from the band's start), counts and dropped counts
+// (known from the candidates: kept = min(candidates, depth)), then the ids.
+void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
 {
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX, depth = f.depth;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
-    const uint32_t* cand = s.candTile.data();
-    const TileRect* br = s.bandRects.data();  // gathered by processBand
+    growTo(s.bandRects, e1 - e0);  // the band's rects, gathered once for the fill below
+    TileRect* br = s.bandRects.data();
+    for (uint32_t e = e0; e < e1; ++e) br[e - e0] = rects[bandList[e]];
+    const uint32_t* cand = bandCand.data() + size_t(r0) * n;
+    uint32_t* offset = out.offset.data() + size_t(r0) * n;
+    uint32_t* dropped = out.dropped.data() + size_t(r0) * n;
+    uint32_t off = uint32_t(bandOffset[band]);
+    for (uint32_t t = 0; t < nr * n; ++t) {
+        offset[t] = off;
+        const uint32_t kept = std::min(cand[t], depth);
+        dropped[t] = cand[t] - kept;
+        off += kept;
+    }
+    if (!bandSaturates[band]) sweepBand(band, s, f, out);
+    else fillBandSaturated(band, s, f, out);
+}
+
+// No tile of the band saturates: per row, the row's lights in ascending id are appended to its
+// tiles' lists straight in the output. The compact layout keeps a row's lists in one contiguous
+// run (about 27 KB in the courtyard at 2000 lights), so its write frontier stays in L1 (with
+// lists at a fixed stride of `depth` ids, the tiles' lines alias into a few L1 sets instead).
+void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const TileGrid& g = f.grid;
+    const uint32_t n = g.tilesX;
+    const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    const uint32_t ne = bandStart[band + 1] - bandStart[band];
+    const TileRect* br = s.bandRects.data();  // gathered by fillBand
+    growTo(s.cur, n);
+    uint32_t* __restrict cur = s.cur.data();
+    uint32_t* __restrict idx = out.indices.data();
     for (uint32_t yy = 0; yy < nr; ++yy) {
         const int y = int(r0 + yy);
-        const uint32_t* rowCand = cand + size_t(yy) * n;
-        const uint32_t cap = *std::max_element(rowCand, rowCand + n);
+        const uint32_t* offset = out.offset.data() + size_t(r0 + yy) * n;
+        std::copy(offset, offset + n, cur);
+        for (uint32_t e = 0; e < ne; ++e) {
+            if (br[e].ty0 > y || br[e].ty1 < y) continue;
+            const uint32_t id = br[e].id;
+            int x = br[e].tx0;
+            const int x1 = br[e].tx1;
+#if defined(__SSE2__)
+            // Four tiles per step: one load / add / store of their cursors instead of four
+            // read-modify-writes (the store port is this loop's limit).
+            const __m128i one = _mm_set1_epi32(1);
+            for (; x + 3 <= x1; x += 4) {
+                __m128i* p = reinterpret_cast<__m128i*>(cur + x);
+                const __m128i c = _mm_loadu_si128(p);
+                _mm_storeu_si128(p, _mm_add_epi32(c, one));
+                const uint64_t lo = uint64_t(_mm_cvtsi128_si64(c)), hi = uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(c, c)));
+                idx[uint32_t(lo)] = id;
+                idx[uint32_t(lo >> 32)] = id;
+                idx[uint32_t(hi)] = id;
+                idx[uint32_t(hi >> 32)] = id;
+            }
+#endif
+            for (; x <= x1; ++x) idx[cur[x]++] = id;
+        }
         uint32_t* count = out.count.data() + size_t(r0 + yy) * n;
-        uint32_t* list = out.indices.data() + size_t(r0 + yy) * n * depth;
-        std::fill(count, count + n, 0u);
-        if (cap == 0) continue;
-        fillRowViaScratch(s.act, n, cap, depth, count, list, [&](auto&& put) {
-            for (uint32_t e = 0; e < e1 - e0; ++e)
-                if (br[e].ty0 <= y && br[e].ty1 >= y) put(br[e].id, br[e].tx0, br[e].tx1);
-        });
+        for (uint32_t x = 0; x < n; ++x) count[x] = cur[x] - offset[x];
     }
 }
 
@@ -784,15 +826,16 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
     std::fill(rowFull, rowFull + nr, 0u);
     uint32_t* count = out.count.data() + size_t(r0) * n;
     std::fill(count, count + size_t(nr) * n, 0u);
-    uint32_t* indices = out.indices.data() + size_t(r0) * n * depth;
+    const uint32_t* offset = out.offset.data() + size_t(r0) * n;
+    uint32_t* indices = out.indices.data();
     const int br0 = int(r0), br1 = int(r1) - 1;
-    const TileRect* br = s.bandRects.data();  // gathered by processBand
+    const TileRect* br = s.bandRects.data();  // gathered by fillBand
     for (uint32_t e = 0, eEnd = bandStart[band + 1] - bandStart[band]; e < eEnd; ++e) {
         const TileRect l = br[e];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
         const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
         for (uint32_t y = findNonFull(rowNext, y0); y <= y1; y = findNonFull(rowNext, y + 1)) {
-            dropIntoRow(l.id, x0, x1, depth, next + y * stride, count + y * n, indices + size_t(y) * n * depth, [&] {
+            dropIntoRow(l.id, x0, x1, depth, next + y * stride, count + y * n, indices, offset + y * n, [&] {
                 if (++rowFull[y] == n) rowNext[y] = y + 1;   // the row is full: later lights skip it
             });
         }
@@ -813,8 +856,13 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(rowCount, size_t(threads) * bandCount);
     growTo(rowCursor, size_t(threads) * bandCount);
     growTo(bandStart, bandCount + 1);
+    growTo(bandCand, f.grid.tileCount());
+    growTo(bandKept, bandCount);
+    growTo(bandOffset, bandCount);
+    growTo(bandSaturates, bandCount);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
+    nextFill.store(0, std::memory_order_relaxed);
     const uint32_t bands = bandCount;
     auto region = [&](int tid) {
         auto barrier = [&] { if (threads > 1) pool->barrier(); };
@@ -843,8 +891,19 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
                 bandList[cur[b]++] = uint32_t(e);
         barrier();
         Scratch& sc = scratch[tid];
-        for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;)
-            processBand(b, sc, f, out);
+        for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;) countBand(b, sc, f);
+        barrier();
+        if (tid == 0) {   // compact layout: bands one after the other, tiles row-major inside
+            uint64_t pos = 0;
+            for (uint32_t b = 0; b < bands; ++b) {
+                bandOffset[b] = pos;
+                pos += bandKept[b];
+            }
+            assert(pos <= 0xffffffffu);
+            out.indices.resize(size_t(pos));
+        }
+        barrier();
+        for (uint32_t b; (b = nextFill.fetch_add(1, std::memory_order_relaxed)) < bandCount;) fillBand(b, sc, f, out);
     };
     if (threads > 1) pool->run(region);
     else region(0);
@@ -855,7 +914,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
 
 void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
-    if (options.overflow == OverflowPolicy::Drop && !f.refine) return binFastRects(lights, f, out);
+    if (compactDrop(f)) return binFastRects(lights, f, out);
     const size_t count = lights.size();
     const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);

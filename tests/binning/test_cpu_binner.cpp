@@ -198,37 +198,54 @@ TEST(CpuBinnerPolicies, TileDepthOneKeepsLowestId)
     }
 }
 
+// Both layouts: fixed (offset = tile * depth: the thesis loop, the fast row path) and compact
+// (the fast path on plain rects: lists tile after tile). Either way each tile's range lies inside
+// the buffer, ranges do not overlap, and no slot outside them is written.
 TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
 {
     const TileGrid g = TileGrid::make(1000, 563, 16);
     const Scene s = test::randomScene(21, g, 400);
     const uint32_t depth = 6, GUARD = 0xDEADBEEFu;
-    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
-        const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, v));
+    struct Case { CpuTilerVariant v; bool refine; bool compact; };
+    const Case cases[] = {{CpuTilerVariant::Thesis, true, false}, {CpuTilerVariant::Fast, true, false},
+                          {CpuTilerVariant::Fast, false, true}};
+    for (const Case& c : cases) {
+        const std::string what = std::string(toString(c.v)) + (c.refine ? " rows" : " rects");
+        const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, c.v, 128, c.refine));
         CpuBinner b;
-        b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, v, depth));
+        b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, c.v, depth, c.refine));
         TileLists l;
         b.bin(s.lights, s.view, s.proj, g, l);
         // Poison every slot, rebin into the same buffers: only [offset, offset+count) may change.
         std::fill(l.indices.begin(), l.indices.end(), GUARD);
         const uint32_t* data = l.indices.data();
         b.bin(s.lights, s.view, s.proj, g, l);
-        EXPECT_EQ(l.indices.data(), data) << "buffer reallocated";
-        ASSERT_EQ(l.indices.size(), size_t(g.tileCount()) * depth);
+        EXPECT_EQ(l.indices.data(), data) << what << ": buffer reallocated";
+        if (c.compact) {
+            ASSERT_EQ(l.indices.size(), l.totalRefs()) << what;
+        } else {
+            ASSERT_EQ(l.indices.size(), size_t(g.tileCount()) * depth) << what;
+        }
+        std::vector<uint8_t> owned(l.indices.size(), 0);
         uint32_t overflowed = 0;
         for (uint32_t t = 0; t < g.tileCount(); ++t) {
-            ASSERT_EQ(l.offset[t], t * depth);
+            if (!c.compact) {
+                ASSERT_EQ(l.offset[t], t * depth) << what;
+            }
             ASSERT_LE(l.count[t], depth);
-            ASSERT_EQ(l.count[t], std::min(all.count[t], depth));
-            ASSERT_EQ(l.dropped[t], all.count[t] - l.count[t]);
+            ASSERT_EQ(l.count[t], std::min(all.count[t], depth)) << what;
+            ASSERT_EQ(l.dropped[t], all.count[t] - l.count[t]) << what;
+            ASSERT_LE(size_t(l.offset[t]) + l.count[t], l.indices.size()) << what << " tile " << t;
             overflowed += l.dropped[t] > 0;
-            for (uint32_t k = 0; k < depth; ++k) {
-                const uint32_t got = l.indices[t * depth + k];
-                if (k < l.count[t]) {
-                    ASSERT_EQ(got, all.list(t)[k]);
-                } else {
-                    ASSERT_EQ(got, GUARD) << "slot past count written, tile " << t;
-                }
+            for (uint32_t k = 0; k < l.count[t]; ++k) {
+                ASSERT_EQ(owned[l.offset[t] + k], 0) << what << ": tiles' ranges overlap at tile " << t;
+                owned[l.offset[t] + k] = 1;
+                ASSERT_EQ(l.indices[l.offset[t] + k], all.list(t)[k]) << what << " tile " << t;
+            }
+        }
+        for (size_t i = 0; i < owned.size(); ++i) {
+            if (!owned[i]) {
+                ASSERT_EQ(l.indices[i], GUARD) << what << ": slot " << i << " outside every list written";
             }
         }
         EXPECT_GT(overflowed, 10u);
