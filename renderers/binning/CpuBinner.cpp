@@ -24,9 +24,6 @@ constexpr std::array<std::string_view, 2> VARIANT_NAMES = {"thesis", "fast"};
 constexpr size_t PARALLEL_MIN_LIGHTS = 256;
 // Fast Drop on plain rects: tile rows per band (a band's hot list lines stay in L1/L2).
 constexpr uint32_t BAND_SHIFT = 2, BAND_ROWS = 1u << BAND_SHIFT;
-// Fast Drop on plain rects: unsaturated bands with at least this many candidates per tile (one
-// cache line of ids) are swept row by row (sweepBand); others take the light-major walk.
-constexpr uint32_t SWEEP_MIN_MEAN = 16;
 constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
 
 inline void cpuRelax()
@@ -280,11 +277,10 @@ struct Scratch {
     std::vector<uint32_t> cnt, off, cur;
     std::vector<RowSpan> spans;
     std::vector<Candidate> cand;
-    // Drop on plain rects (binFastRects, processBand): 2D difference grid and per-tile counts of
-    // candidates; sweepBand: one row's lists at the stride of its fullest tile;
-    // fillBandSaturated: per band row, next non-full tile; rows with a non-full tile; full tiles.
+    // Drop on plain rects (binFastRects): countBand's 2D difference grid and column sums;
+    // fillBand's gathered rects; fillBandSaturated: per band row, next non-full tile; rows with a
+    // non-full tile; full tiles. cur: list cursors of a row (sweepBand, fillRowDrop).
     std::vector<int32_t> bandDiff, col;
-    std::vector<uint32_t> candTile, act;
     std::vector<TileRect> bandRects;
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
@@ -332,23 +328,26 @@ inline void dropIntoRow(uint32_t id, uint32_t x0, uint32_t x1, uint32_t depth, u
     }
 }
 
-// One tile row with no full tile, through an L1-sized scratch (stride `cap` = the row's fullest
-// tile): forEach(put) calls put(id, tx0, tx1) for the row's lights in ascending id, then each
-// tile's list is copied out front to back. cnt (the row's n counts) must start at zero.
-template <class ForEach>
-inline void fillRowViaScratch(std::vector<uint32_t>& scratch, uint32_t n, uint32_t cap, uint32_t depth,
-                              uint32_t* __restrict cnt, uint32_t* list, ForEach&& forEach)
+// Appends id to the lists of tiles x0..x1 of a row whose list cursors are cur[] (positions in
+// idx), no tile full. Four tiles per SSE step: one load / add / store of their cursors instead of
+// four read-modify-writes (the store port is this loop's limit).
+inline void appendSpan(uint32_t* __restrict idx, uint32_t* __restrict cur, uint32_t id, int x0, int x1)
 {
-    growTo(scratch, size_t(n) * cap);
-    uint32_t* __restrict rowLists = scratch.data();
-    forEach([&](uint32_t id, int tx0, int tx1) {
-        for (int x = tx0; x <= tx1; ++x) rowLists[uint32_t(x) * cap + cnt[x]++] = id;
-    });
-    for (uint32_t x = 0; x < n; ++x) {
-        const uint32_t* __restrict src = rowLists + size_t(x) * cap;
-        uint32_t* __restrict dst = list + size_t(x) * depth;
-        for (uint32_t k = 0, c = cnt[x]; k < c; ++k) dst[k] = src[k];
+    int x = x0;
+#if defined(__SSE2__)
+    const __m128i one = _mm_set1_epi32(1);
+    for (; x + 3 <= x1; x += 4) {
+        __m128i* p = reinterpret_cast<__m128i*>(cur + x);
+        const __m128i c = _mm_loadu_si128(p);
+        _mm_storeu_si128(p, _mm_add_epi32(c, one));
+        const uint64_t lo = uint64_t(_mm_cvtsi128_si64(c)), hi = uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(c, c)));
+        idx[uint32_t(lo)] = id;
+        idx[uint32_t(lo >> 32)] = id;
+        idx[uint32_t(hi)] = id;
+        idx[uint32_t(hi >> 32)] = id;
     }
+#endif
+    for (; x <= x1; ++x) idx[cur[x]++] = id;
 }
 
 }  // namespace
@@ -398,13 +397,14 @@ struct CpuBinner::Impl {
         out.dropped.resize(tiles);
         // Fixed layout (offset = tile * depth) except Unbounded and the fast Drop path on plain
         // rects, which size their compact lists themselves.
-        if (options.overflow != OverflowPolicy::Unbounded && !compactDrop(f)) out.indices.resize(size_t(tiles) * f.depth);
+        if (options.overflow != OverflowPolicy::Unbounded && !compactDrop()) out.indices.resize(size_t(tiles) * f.depth);
     }
 
-    // The fast Drop path on plain rects (binFastRects): compact lists, tile after tile.
-    bool compactDrop(const FrameCtx& f) const
+    // The fast Drop paths (binFastRects, and the row path's countRow / fillRowDrop): compact
+    // lists, tile after tile.
+    bool compactDrop() const
     {
-        return options.variant == CpuTilerVariant::Fast && options.overflow == OverflowPolicy::Drop && !f.refine;
+        return options.variant == CpuTilerVariant::Fast && options.overflow == OverflowPolicy::Drop;
     }
     void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
@@ -416,6 +416,8 @@ struct CpuBinner::Impl {
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
+    void countRow(uint32_t row, Scratch& s, const FrameCtx& f);
+    void fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
 };
 
@@ -517,49 +519,8 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
     growTo(s.diff, n + 1);
     std::fill(s.diff.begin(), s.diff.begin() + n + 1, 0);
     switch (options.overflow) {
-    case OverflowPolicy::Drop: {
-        const RowEntry* rl = rowSpans.data();
-        for (uint32_t e = e0; e < e1; ++e) {
-            if (rl[e].tx0 > rl[e].tx1) continue;
-            ++s.diff[rl[e].tx0];
-            --s.diff[rl[e].tx1 + 1];
-        }
-        growTo(s.candTile, n);
-        uint32_t* cand = s.candTile.data();
-        uint32_t maxCand = 0;
-        uint64_t sumCand = 0;
-        int32_t run = 0;
-        for (uint32_t x = 0; x < n; ++x) {
-            run += s.diff[x];
-            cand[x] = uint32_t(run);
-            maxCand = std::max(maxCand, cand[x]);
-            sumCand += cand[x];
-        }
-        std::fill(count, count + n, 0u);
-        uint32_t* indices = out.indices.data() + size_t(base) * depth;
-        uint32_t* offset = out.offset.data() + base;
-        for (uint32_t x = 0; x < n; ++x) offset[x] = (base + x) * depth;
-        if (maxCand <= depth && sumCand >= uint64_t(SWEEP_MIN_MEAN) * n) {
-            // No tile of the row is full, lists dense: fill an L1-sized scratch (stride = the
-            // fullest tile), copy each list out front to back (sweepBand's reasoning).
-            fillRowViaScratch(s.act, n, maxCand, depth, count, indices, [&](auto&& put) {
-                for (uint32_t e = e0; e < e1; ++e) put(rl[e].id, rl[e].tx0, rl[e].tx1);
-            });
-        } else {
-            // Lights in ascending id into the tiles that still have room; runs of full tiles
-            // are jumped with the union-find "next non-full".
-            growTo(s.next, n + 1);
-            for (uint32_t x = 0; x <= n; ++x) s.next[x] = x;
-            for (uint32_t e = e0; e < e1; ++e) {
-                const RowEntry r = rl[e];
-                if (r.tx0 > r.tx1) continue;
-                dropIntoRow(r.id, uint32_t(r.tx0), uint32_t(r.tx1), depth, s.next.data(), count, out.indices.data(), offset,
-                            [] {});
-            }
-        }
-        for (uint32_t x = 0; x < n; ++x) dropped[x] = cand[x] - count[x];
+    case OverflowPolicy::Drop:   // countRow / fillRowDrop
         break;
-    }
     case OverflowPolicy::Unbounded: {
         for (uint32_t e = e0; e < e1; ++e) {
             const RowEntry& r = rowSpans[e];
@@ -611,6 +572,73 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
         }
         break;
     }
+    }
+}
+
+// Drop, pass 1 of a row (refineRows: the spans A2 stored): candidates per tile on a difference
+// array, the row's kept total (its extent in the compact lists) and whether a tile saturates.
+void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
+{
+    const uint32_t n = f.grid.tilesX, depth = f.depth;
+    const uint32_t e0 = rowStart[row], e1 = rowStart[row + 1];
+    growTo(s.diff, n + 1);
+    int32_t* diff = s.diff.data();
+    std::fill(diff, diff + n + 1, 0);
+    const RowEntry* rl = rowSpans.data();
+    for (uint32_t e = e0; e < e1; ++e) {
+        if (rl[e].tx0 > rl[e].tx1) continue;
+        ++diff[rl[e].tx0];
+        --diff[rl[e].tx1 + 1];
+    }
+    uint32_t* cand = bandCand.data() + size_t(row) * n;
+    uint32_t maxCand = 0;
+    uint64_t kept = 0;
+    int32_t run = 0;
+    for (uint32_t x = 0; x < n; ++x) {
+        run += diff[x];
+        cand[x] = uint32_t(run);
+        maxCand = std::max(maxCand, cand[x]);
+        kept += std::min(cand[x], depth);
+    }
+    bandKept[row] = kept;
+    bandSaturates[row] = maxCand > depth;
+}
+
+// Drop, pass 2 of a row: compact offsets from the row's start, counts and dropped counts from
+// the candidates, then the ids in ascending order: straight into the lists when no tile
+// saturates (appendSpan), else the light-major walk that skips full tiles (dropIntoRow).
+void CpuBinner::Impl::fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const uint32_t n = f.grid.tilesX, base = row * n, depth = f.depth;
+    const uint32_t e0 = rowStart[row], e1 = rowStart[row + 1];
+    const uint32_t* cand = bandCand.data() + base;
+    uint32_t* offset = out.offset.data() + base;
+    uint32_t* count = out.count.data() + base;
+    uint32_t* dropped = out.dropped.data() + base;
+    uint32_t off = uint32_t(bandOffset[row]);
+    for (uint32_t x = 0; x < n; ++x) {
+        offset[x] = off;
+        const uint32_t kept = std::min(cand[x], depth);
+        dropped[x] = cand[x] - kept;
+        off += kept;
+    }
+    const RowEntry* rl = rowSpans.data();
+    uint32_t* idx = out.indices.data();
+    if (!bandSaturates[row]) {
+        growTo(s.cur, n);
+        uint32_t* cur = s.cur.data();
+        std::copy(offset, offset + n, cur);
+        for (uint32_t e = e0; e < e1; ++e) appendSpan(idx, cur, rl[e].id, rl[e].tx0, rl[e].tx1);
+        for (uint32_t x = 0; x < n; ++x) count[x] = cur[x] - offset[x];
+        return;
+    }
+    std::fill(count, count + n, 0u);
+    growTo(s.next, n + 1);
+    for (uint32_t x = 0; x <= n; ++x) s.next[x] = x;
+    for (uint32_t e = e0; e < e1; ++e) {
+        const RowEntry r = rl[e];
+        if (r.tx0 > r.tx1) continue;
+        dropIntoRow(r.id, uint32_t(r.tx0), uint32_t(r.tx1), depth, s.next.data(), count, idx, offset, [] {});
     }
 }
 
@@ -781,25 +809,7 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
         std::copy(offset, offset + n, cur);
         for (uint32_t e = 0; e < ne; ++e) {
             if (br[e].ty0 > y || br[e].ty1 < y) continue;
-            const uint32_t id = br[e].id;
-            int x = br[e].tx0;
-            const int x1 = br[e].tx1;
-#if defined(__SSE2__)
-            // Four tiles per step: one load / add / store of their cursors instead of four
-            // read-modify-writes (the store port is this loop's limit).
-            const __m128i one = _mm_set1_epi32(1);
-            for (; x + 3 <= x1; x += 4) {
-                __m128i* p = reinterpret_cast<__m128i*>(cur + x);
-                const __m128i c = _mm_loadu_si128(p);
-                _mm_storeu_si128(p, _mm_add_epi32(c, one));
-                const uint64_t lo = uint64_t(_mm_cvtsi128_si64(c)), hi = uint64_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(c, c)));
-                idx[uint32_t(lo)] = id;
-                idx[uint32_t(lo >> 32)] = id;
-                idx[uint32_t(hi)] = id;
-                idx[uint32_t(hi >> 32)] = id;
-            }
-#endif
-            for (; x <= x1; ++x) idx[cur[x]++] = id;
+            appendSpan(idx, cur, br[e].id, br[e].tx0, br[e].tx1);
         }
         uint32_t* count = out.count.data() + size_t(r0 + yy) * n;
         for (uint32_t x = 0; x < n; ++x) count[x] = cur[x] - offset[x];
@@ -914,7 +924,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
 
 void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
-    if (compactDrop(f)) return binFastRects(lights, f, out);
+    if (options.overflow == OverflowPolicy::Drop && !f.refine) return binFastRects(lights, f, out);
     const size_t count = lights.size();
     const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
@@ -928,8 +938,15 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     growTo(chunkEnd, threads);
     growTo(chunkVisible, threads);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
+    const bool drop = options.overflow == OverflowPolicy::Drop;
+    if (drop) {
+        growTo(bandCand, tiles);
+        growTo(bandKept, rows);
+        growTo(bandOffset, rows);
+        growTo(bandSaturates, rows);
+    }
     nextRow.store(0, std::memory_order_relaxed);
-    std::atomic<uint32_t> nextFill{0};
+    nextFill.store(0, std::memory_order_relaxed);
 
     auto region = [&](int tid) {
         auto barrier = [&] { if (threads > 1) pool->barrier(); };
@@ -983,6 +1000,22 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
         barrier();
         // B: rows handed out dynamically; each row owns its tiles.
         Scratch& sc = scratch[tid];
+        if (drop) {   // compact lists: counts of every row, offsets, then the ids
+            for (uint32_t row; (row = nextRow.fetch_add(1, std::memory_order_relaxed)) < rows;) countRow(row, sc, f);
+            barrier();
+            if (tid == 0) {
+                uint64_t pos = 0;
+                for (uint32_t row = 0; row < rows; ++row) {
+                    bandOffset[row] = pos;
+                    pos += bandKept[row];
+                }
+                assert(pos <= 0xffffffffu);
+                out.indices.resize(size_t(pos));
+            }
+            barrier();
+            for (uint32_t row; (row = nextFill.fetch_add(1, std::memory_order_relaxed)) < rows;) fillRowDrop(row, sc, f, out);
+            return;
+        }
         for (uint32_t row; (row = nextRow.fetch_add(1, std::memory_order_relaxed)) < rows;)
             processRow(row, sc, f, out);
         if (unbounded) {

@@ -198,8 +198,8 @@ TEST(CpuBinnerPolicies, TileDepthOneKeepsLowestId)
     }
 }
 
-// Both layouts: fixed (offset = tile * depth: the thesis loop, the fast row path) and compact
-// (the fast path on plain rects: lists tile after tile). Either way each tile's range lies inside
+// Both layouts: fixed (offset = tile * depth: the thesis loop) and compact (the fast variant's
+// Drop paths, rows and plain rects: lists tile after tile). Either way each tile's range lies inside
 // the buffer, ranges do not overlap, and no slot outside them is written.
 TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
 {
@@ -207,7 +207,7 @@ TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
     const Scene s = test::randomScene(21, g, 400);
     const uint32_t depth = 6, GUARD = 0xDEADBEEFu;
     struct Case { CpuTilerVariant v; bool refine; bool compact; };
-    const Case cases[] = {{CpuTilerVariant::Thesis, true, false}, {CpuTilerVariant::Fast, true, false},
+    const Case cases[] = {{CpuTilerVariant::Thesis, true, false}, {CpuTilerVariant::Fast, true, true},
                           {CpuTilerVariant::Fast, false, true}};
     for (const Case& c : cases) {
         const std::string what = std::string(toString(c.v)) + (c.refine ? " rows" : " rects");
