@@ -11,7 +11,7 @@
 #   4: session 5: the exact rect counts (tiled-gpu, depth bounds off) A/B against the tested counts
 #      (TILELAB_RECT_COUNTS=0) in one run, 1k..1M lights, both scenes; 1M atrium lights with
 #      tiled-deferred / clustered / tiled-gpu, both ways; tiled-deferred with depth-bounded
-#      candidates at 100k / 1M; a 1M tiled-deferred screenshot
+#      candidates at 100k / 1M; a 1M tiled-deferred screenshot; the CPU binning benchmark
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -85,6 +85,7 @@ case "$STAGE" in
     timeout 40 $BIN --headless --scene atrium --camera bench --renderer tiled-deferred --lights 1000000 --light-radius 0.5 \
       --frames 6 --screenshot "$OUT/tiled-deferred-1m.png" --timings "$OUT/tiled-deferred-1m.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
+    bench_binning 40
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
