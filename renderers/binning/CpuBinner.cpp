@@ -281,6 +281,7 @@ struct Scratch {
     // fillBand's gathered rects; fillBandSaturated: per band row, next non-full tile; rows with a
     // non-full tile; full tiles. cur: list cursors of a row (sweepBand, fillRowDrop).
     std::vector<int32_t> bandDiff, col;
+    std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band histograms
     std::vector<TileRect> bandRects;
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
@@ -716,9 +717,18 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     }
     chunkEnd[chunk] = uint32_t(slot);
     chunkVisible[chunk] = visible;
-    for (size_t e = i0; e < slot; ++e)  // rects of this chunk per band (still in L1/L2)
-        for (uint32_t b = uint32_t(dst[e].ty0) >> BAND_SHIFT, b1 = uint32_t(dst[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
-            ++bandCounts[b];
+    // Rects of this chunk per band (still in L1/L2), in four interleaved histograms: consecutive
+    // lights mostly hit the same band, and one counter would chain every increment through memory.
+    const uint32_t bands = bandCount;
+    std::vector<uint32_t>& hist = scratch[size_t(chunk)].bandHist;
+    growTo(hist, size_t(4) * bands);
+    std::fill(hist.begin(), hist.begin() + 4 * bands, 0u);
+    for (size_t e = i0; e < slot; ++e) {
+        uint32_t* h = hist.data() + (e & 3) * bands;
+        for (uint32_t b = uint32_t(dst[e].ty0) >> BAND_SHIFT, b1 = uint32_t(dst[e].ty1) >> BAND_SHIFT; b <= b1; ++b) ++h[b];
+    }
+    for (uint32_t b = 0; b < bands; ++b)
+        bandCounts[b] = hist[b] + hist[bands + b] + hist[2 * bands + b] + hist[3 * bands + b];
 }
 
 // Pass 1 of a band: candidates per tile, O(1) per light on a 2D difference grid, summed into
