@@ -126,8 +126,11 @@ std::string rendererNote(const Settings& s) {
         if (s.msaa > 1) add("MSAA: per-sample shading on edge pixels only, per pixel elsewhere");
     }
     if (s.renderer == "tiled-deferred")
-        add("tiled-deferred: 16 px tiles, candidate lists from tiled-gpu's culling, unbounded, exact sphere bounds (tile_size, "
-            "tile_depth, overflow, bounds and depth_bounds do not apply); the count overlay shows the candidates before the tile's depth-range test");
+        add(std::string("tiled-deferred: 16 px tiles, candidate lists from tiled-gpu's culling, unbounded, exact sphere bounds (tile_size, "
+                        "tile_depth, overflow and bounds do not apply); ") +
+            (s.depthBounds == "off" ? "depth_bounds off: candidates from the light rects alone"
+                                    : "depth_bounds " + s.depthBounds + ": candidates culled by the G-buffer's tile depth ranges too") +
+            "; the count overlay shows the candidates before the tile's exact depth-range test");
     if (s.renderer == "clustered") {
         add("clustered: 'per tile' stats are per cluster (mean over clusters holding geometry), saturated tiles = saturated clusters");
         if (s.clusterBuilder == "cpu") add("CPU builder: reads the occupancy back each frame (the CPU waits for the depth pre-pass)");
