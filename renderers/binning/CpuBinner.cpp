@@ -851,6 +851,7 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
     const int br0 = int(r0), br1 = int(r1) - 1;
     const TileRect* br = s.bandRects.data();  // gathered by fillBand
     for (uint32_t e = 0, eEnd = bandStart[band + 1] - bandStart[band]; e < eEnd; ++e) {
+        if ((e & 63) == 0 && findNonFull(rowNext, 0) >= nr) break;   // every row full: the rest only drops
         const TileRect l = br[e];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
         const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
