@@ -83,11 +83,18 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
     gl::growBuffer(mCounts, mCountBytes, size_t(c) * 4, "clustered: cluster counts");
     gl::growBuffer(mSummary, mSummaryBytes, size_t(t) * 16, "clustered: per-tile summary");
     if (!mCpu) gl::growBuffer(mLightRecords, mRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, "clustered: light records");
-    uint64_t want = std::max<uint64_t>({INITIAL_CAPACITY, mIndexBytes / 4, uint64_t(mWantCapacity) + mWantCapacity / 4});
+    const uint64_t firstGuess = mInitialCapacity ? mInitialCapacity : INITIAL_CAPACITY;
+    uint64_t want = std::max<uint64_t>({firstGuess, mIndexBytes / 4, uint64_t(mWantCapacity) + mWantCapacity / 4});
     want = std::min<uint64_t>({want, mBudgetEntries, 0xffffffffu / 4});
     gl::growBuffer(mIndices, mIndexBytes, size_t(want) * 4, "clustered: cluster light indices");
     mCapacity = uint32_t(std::min<uint64_t>(mIndexBytes / 4, mBudgetEntries));
     mTwoLevel = !mCpu && ctx.lightCount > mTwoLevelThreshold;
+    const uint64_t key = (uint64_t(ctx.lightCount) << 32) ^ (uint64_t(c) << 6) ^ (uint64_t(mBounds) << 3) ^
+                         (uint64_t(mPolicy) << 1) ^ uint64_t(mTwoLevel) ^ (uint64_t(mDepth) << 20);
+    if (key != mSyncKey) {
+        mSyncKey = key;
+        mSyncFine = mSyncCoarse = true;
+    }
     if (mTwoLevel) {
         mCoarseX = divUp(tiles.tilesX, TL_COARSE_FACTOR);
         mCoarseY = divUp(tiles.tilesY, TL_COARSE_FACTOR);
@@ -98,8 +105,8 @@ void ClusteredRenderer::configure(FrameContext& ctx) {
         gl::growBuffer(mCoarseCounts, mCoarseCountBytes, entries * 4, "clustered: coarse entry counts");
         gl::growBuffer(mCoarseTiles, mCoarseTileBytes, size_t(coarse) * sizeof(GpuTileHeader), "clustered: coarse tile headers (joined chunks)");
         // Most lights meet one or a few coarse tiles; then grown from the delayed readback.
-        uint64_t cwant = std::max<uint64_t>({uint64_t(ctx.lightCount) * 4, 1u << 16, mCoarseIndexBytes / 4,
-                                             uint64_t(mWantCoarse) + mWantCoarse / 4});
+        const uint64_t coarseGuess = mInitialCapacity ? mInitialCapacity : std::max<uint64_t>(uint64_t(ctx.lightCount) * 4, 1u << 16);
+        uint64_t cwant = std::max<uint64_t>({coarseGuess, mCoarseIndexBytes / 4, uint64_t(mWantCoarse) + mWantCoarse / 4});
         cwant = std::min<uint64_t>({cwant, uint64_t(coarse) * ctx.lightCount, mBudgetEntries, 0xffffffffu / 4});
         gl::growBuffer(mCoarseIndices, mCoarseIndexBytes, size_t(std::max<uint64_t>(cwant, 1)) * 4, "clustered: coarse tile light indices");
         mCoarseCapacity = uint32_t(std::min<uint64_t>(mCoarseIndexBytes / 4, mBudgetEntries));
@@ -184,19 +191,45 @@ void ClusteredRenderer::assignGpu(FrameContext& ctx) {
         bindCompute(mCull.id(), TL_PASS_COUNT, level);
         glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
     }
-    {
-        gl::DebugGroup c("prefix sum over clusters");
-        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        bindCompute(mScan.id(), TL_PASS_COUNT, level);
-        glDispatchCompute(1, 1, 1);
-        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    }
+    scan(level);
+    if (syncCapacity(false)) scan(level);
     {
         const bool importance = mPolicy == binning::OverflowPolicy::Importance;
         gl::DebugGroup c(importance ? "cull: cluster fill, importance" : "cull: cluster fill");
         bindCompute(mCull.id(), importance ? TL_PASS_IMPORTANCE : TL_PASS_FILL, level);
         glDispatchCompute(mGrid.tiles.tilesX, mGrid.tiles.tilesY, 1);
     }
+}
+
+void ClusteredRenderer::scan(uint32_t level) {
+    gl::DebugGroup c(level == TL_LEVEL_COARSE ? "prefix sum over coarse tiles" : "prefix sum over clusters");
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    bindCompute(mScan.id(), TL_PASS_COUNT, level);
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+}
+
+// After a scan, on a configuration's first frame: read its total (one wait on the GPU) and, when
+// the lists would not hold it, grow them (within the tile memory budget). True: grown, scan again.
+bool ClusteredRenderer::syncCapacity(bool coarse) {
+    bool& pending = coarse ? mSyncCoarse : mSyncFine;
+    if (!pending) return false;
+    pending = false;
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    uint32_t words[2] = {0, 0};
+    glGetNamedBufferSubData(coarse ? mCoarseStats.id() : mStats.id(), 0, sizeof words, words);
+    const uint32_t total = words[1];
+    uint32_t& want = coarse ? mWantCoarse : mWantCapacity;
+    want = std::max(want, total);
+    uint32_t& capacity = coarse ? mCoarseCapacity : mCapacity;
+    if (total <= capacity || capacity >= mBudgetEntries) return false;
+    gl::DebugGroup g(coarse ? "grow the coarse lists to this frame's total" : "grow the cluster lists to this frame's total");
+    const uint64_t entries = std::min<uint64_t>({uint64_t(total) + total / 4, mBudgetEntries, 0xffffffffu / 4});
+    gl::Buffer& buf = coarse ? mCoarseIndices : mIndices;
+    size_t& bytes = coarse ? mCoarseIndexBytes : mIndexBytes;
+    gl::growBuffer(buf, bytes, size_t(entries) * 4, coarse ? "clustered: coarse tile light indices" : "clustered: cluster light indices");
+    capacity = uint32_t(std::min<uint64_t>(bytes / 4, mBudgetEntries));
+    return true;
 }
 
 void ClusteredRenderer::buildCoarse() {
@@ -209,13 +242,8 @@ void ClusteredRenderer::buildCoarse() {
         bindCompute(mCull.id(), TL_PASS_COUNT, TL_LEVEL_COARSE);
         glDispatchCompute(coarse, mCoarseChunks, 1);
     }
-    {
-        gl::DebugGroup c("prefix sum over coarse tiles");
-        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-        bindCompute(mScan.id(), TL_PASS_COUNT, TL_LEVEL_COARSE);
-        glDispatchCompute(1, 1, 1);
-        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
-    }
+    scan(TL_LEVEL_COARSE);
+    if (syncCapacity(true)) scan(TL_LEVEL_COARSE);
     {
         gl::DebugGroup c("cull: coarse fill");
         bindCompute(mCull.id(), TL_PASS_FILL, TL_LEVEL_COARSE);

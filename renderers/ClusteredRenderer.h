@@ -54,6 +54,9 @@ public:
 
     static constexpr uint32_t TWO_LEVEL_THRESHOLD = 4096;
     void setTwoLevelThreshold(uint32_t lights) { mTwoLevelThreshold = lights; }
+    // Test hook: the first guess (entries) of the cluster and coarse lists' capacity, before any
+    // total is known (0 = the defaults), so tests reach the first-frame growth with few lights.
+    void setInitialCapacity(uint32_t entries) { mInitialCapacity = entries; }
     bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
 
 private:
@@ -66,6 +69,8 @@ private:
     void summarize();
     void bindCompute(GLuint program, uint32_t pass, uint32_t level = 0) const;
     void buildCoarse();
+    void scan(uint32_t level);
+    bool syncCapacity(bool coarse);
     void queueReadback();
     void collectReadback(FrameContext& ctx);
 
@@ -89,6 +94,11 @@ private:
     gl::Buffer mCoarseHeaders, mCoarseIndices, mCoarseCounts, mCoarseStats, mCoarseTiles;
     size_t mCoarseHeaderBytes = 0, mCoarseIndexBytes = 0, mCoarseCountBytes = 0, mCoarseTileBytes = 0;
     gl::ReadbackRing mReadback{"clustered: stats readback"};
+    // A new configuration's first frame waits once for its scan totals and grows the lists
+    // before the fill (as TiledGpuRenderer::syncCapacity), so no early frame overflows them.
+    uint64_t mSyncKey = ~uint64_t(0);
+    bool mSyncFine = false, mSyncCoarse = false;
+    uint32_t mInitialCapacity = 0;
     // CPU builder
     std::vector<uint64_t> mOccHost;
     std::vector<gpu::GpuTileHeader> mHeaderData;

@@ -219,3 +219,29 @@ TEST(Clustered, TwoLevelListsIdenticalToOneLevel) {
         }
     }
 }
+
+// A configuration's first frame waits for its scan totals and grows the cluster and coarse lists
+// before filling them (first capacity guess forced down to 64 entries): its lists are those of
+// a later frame, nothing lost to capacity, one and two levels.
+TEST(Clustered, FirstFrameListsFitTheirTotals) {
+    Settings s = clusteredSettings("gpu");
+    s.lights = 3000;
+    s.overflow = "drop";
+    s.tileDepth = 6;
+    s.tileSize = 8;
+    const auto lights = test::roomLights(3000, 37, 0.3f, 1.5f);
+    for (uint32_t threshold : {0xffffffffu, 100u}) {
+        const std::string what = threshold == 100u ? "two levels" : "one level";
+        test::TestLab t(s, lights);
+        auto* r = dynamic_cast<ClusteredRenderer*>(&t.lab.renderer());
+        ASSERT_NE(r, nullptr);
+        r->setTwoLevelThreshold(threshold);
+        r->setInitialCapacity(64);
+        binning::ClusterLists first = renderClusters(t);
+        EXPECT_EQ(r->usedTwoLevel(), threshold == 100u);
+        ASSERT_GT(first.totalRefs(), 64u) << what << ": should need more than the first guess";
+        binning::ClusterLists later;
+        for (int f = 0; f < 4; ++f) later = renderClusters(t);
+        test::expectIdenticalLists(first, later, what);
+    }
+}
