@@ -70,22 +70,22 @@ case "$STAGE" in
     bench_binning 40
     ;;
   4)
-    sweep 60 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+    sweep 50 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=tiled-deferred,clustered,tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16 \
       --sweep-axis light_radius=0.5
-    sweep 60 deferred-depth assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=100000,1000000 \
+    sweep 50 deferred-depth assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=100000,1000000 \
       --sweep-axis renderer=tiled-deferred --sweep-axis depth_bounds=minmax,bitmask --sweep-axis light_radius=0.5
-    TILELAB_RECT_COUNTS=0 sweep 45 million-tested assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+    TILELAB_RECT_COUNTS=0 sweep 40 million-tested assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=tiled-deferred,tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16 \
       --sweep-axis light_radius=0.5
-    sweep 80 tiling assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu,tiled-gpu-atomic \
+    sweep 70 tiling assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu,tiled-gpu-atomic \
       --sweep-axis lights=1024,4096,16384,100000,1000000 --sweep-axis depth_bounds=off,bitmask
-    TILELAB_RECT_COUNTS=0 sweep 50 tiling-tested assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu \
+    TILELAB_RECT_COUNTS=0 sweep 40 tiling-tested assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu \
       --sweep-axis lights=1024,4096,16384,100000,1000000 --sweep-axis depth_bounds=off
-    timeout 40 $BIN --headless --scene atrium --camera bench --renderer tiled-deferred --lights 1000000 --light-radius 0.5 \
+    timeout 30 $BIN --headless --scene atrium --camera bench --renderer tiled-deferred --lights 1000000 --light-radius 0.5 \
       --frames 6 --screenshot "$OUT/tiled-deferred-1m.png" --timings "$OUT/tiled-deferred-1m.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
-    bench_binning 40
+    bench_binning 30
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
