@@ -466,6 +466,11 @@ SweepMeasurement summarizeFrames(const std::vector<FrameRecord>& history, size_t
     return m;
 }
 
+std::string missingTimerWarning(const SweepMeasurement& m) {
+    if (!m.median.empty() && !std::isnan(m.median[0])) return "";
+    return "no GPU frame time in any measured frame (the timer queries returned no timestamps): its timing cells are empty";
+}
+
 std::string buildId() { return TILELAB_BUILD_ID; }
 
 // ---------------------------------------------------------------- rows
@@ -660,6 +665,11 @@ int runGrid(const SweepSpec& spec, const std::vector<SweepPoint>& points, const 
                 } else {
                     e = measureConfig(lab, p.settings, spec.warmupFrames, spec.frames, spec.error, cache, m, shaderError);
                     if (e.empty() && !key.empty()) measured.emplace(key, result.measurements.size());
+                    if (const std::string w = e.empty() ? missingTimerWarning(m) : ""; !w.empty()) {
+                        progress.clear();
+                        std::fprintf(stderr, "tilelab: warning: configuration %zu of %zu (%s): %s\n", i + 1, points.size(),
+                                     pointLabel(spec, p).c_str(), w.c_str());
+                    }
                 }
                 if (!e.empty()) {
                     progress.clear();

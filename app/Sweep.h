@@ -108,6 +108,9 @@ std::string measurementKey(const Settings& s);
 // The per-pass timings that get a median and a p95, in column order.
 const std::vector<std::string>& timingColumns();
 SweepMeasurement summarizeFrames(const std::vector<FrameRecord>& history, size_t begin, size_t end);
+// Empty, or why a measured row holds no GPU frame time (every measured frame's timer queries
+// came back without timestamps): the sweep prints it for that row, whose cells stay empty.
+std::string missingTimerWarning(const SweepMeasurement& m);
 
 // Build / machine identity written into every row.
 struct SweepIdentity {

@@ -142,6 +142,14 @@ TEST(Sweep, Statistics) {
     EXPECT_TRUE(std::isnan(m.median[1]));   // depth pre-pass never measured
 }
 
+TEST(Sweep, WarnsWhenNoFrameWasTimed) {
+    std::vector<FrameRecord> h(4);
+    for (int i = 0; i < 4; ++i) h[size_t(i)].stats.gpuFrameMs = i < 2 ? 3.0 : FrameStats::NA;
+    EXPECT_EQ(missingTimerWarning(summarizeFrames(h, 0, 4)), "");    // some frames timed
+    EXPECT_NE(missingTimerWarning(summarizeFrames(h, 2, 4)), "");    // none of the measured ones
+    EXPECT_NE(missingTimerWarning(SweepMeasurement{}), "");
+}
+
 TEST(Sweep, ImageComparison) {
     std::vector<uint8_t> a(4 * 4, 100), b = a;
     ImageDiff same = compareImages(a, b);
