@@ -122,7 +122,10 @@ std::string rendererNote(const Settings& s) {
     std::string n;
     auto add = [&](const std::string& t) { n += (n.empty() ? "" : "\n") + t; };
     if (s.renderer == "deferred" || s.renderer == "tiled-deferred") {
-        if (s.transparency) add("transparent surfaces cannot live in the G-buffer: drawn afterwards with forward shading over all lights (in shading time)");
+        if (s.transparency)
+            add(s.renderer == "deferred"
+                    ? "transparent surfaces cannot live in the G-buffer: drawn afterwards with forward shading over all lights (in shading time)"
+                    : "transparent surfaces cannot live in the G-buffer: drawn afterwards with tiled forward shading over the candidate lists (in shading time)");
         if (s.msaa > 1) add("MSAA: per-sample shading on edge pixels only, per pixel elsewhere");
     }
     if (s.renderer == "tiled-deferred")

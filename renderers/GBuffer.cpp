@@ -165,11 +165,11 @@ void GBuffer::msaaPrepass(FrameContext&) {
     glEnable(GL_CULL_FACE);
 }
 
-void GBuffer::transparentPass(FrameContext& ctx) {
+void GBuffer::transparentPass(FrameContext& ctx, const gl::Program* program) {
     if (!ctx.settings.transparency || !ctx.scene.hasTransparent()) return;
-    const gl::Program& p = mForward.get();
+    const gl::Program& p = program ? *program : mForward.get();
     if (!p.valid()) return;
-    gl::DebugGroup g("transparent shading (forward, all lights)");
+    gl::DebugGroup g(program ? "transparent shading (tiled forward, the tile lists)" : "transparent shading (forward, all lights)");
     glBindFramebuffer(GL_FRAMEBUFFER, mTransparentFbo.id());
     restoreDefaultState();
     glDepthMask(GL_FALSE);

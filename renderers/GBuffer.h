@@ -11,7 +11,8 @@
 //                     (shaders/deferred/gbuffer.frag); timed as ctx.timers.depth
 //     msaa prepass    MSAA only: centre depths into the lighting depth (centre_depth.frag),
 //                     then stencil 1 where a pixel's samples differ (edge_mask.frag)
-//     transparent     forward shading over ALL lights (forward/forward.frag), blended back to
+//     transparent     forward shading over ALL lights (forward/forward.frag; tiled-deferred passes its
+//                     tiled forward program over its candidate lists instead), blended back to
 //                     front, depth-tested against the G-buffer depth: transparent surfaces
 //                     cannot live in a G-buffer (one surface per sample). The caller times it
 //                     inside ctx.timers.shading.
@@ -62,7 +63,9 @@ public:
     void ensure(const RenderTargets& targets);
     void geometryPass(FrameContext& ctx);
     void msaaPrepass(FrameContext& ctx);
-    void transparentPass(FrameContext& ctx);
+    // Forward over all lights, or `program` (tiled-deferred: tiled forward over the tile lists it
+    // bound) when given.
+    void transparentPass(FrameContext& ctx, const gl::Program* program = nullptr);
     // Binds the three G-buffer textures to TL_TEX_GBUFFER_*.
     void bindTextures() const;
     GLuint lightingFbo() const { return mLightFbo.id(); }

@@ -12,7 +12,10 @@ using namespace gpu;
 TiledDeferredRenderer::TiledDeferredRenderer()
     : mCullShade("tiled-deferred: cull + shade", {{GL_COMPUTE_SHADER, "deferred/tiled_deferred.comp"}}, {{"TL_GBUFFER_MS", "0"}}),
       mCullShadeMs("tiled-deferred: cull + shade (msaa)", {{GL_COMPUTE_SHADER, "deferred/tiled_deferred.comp"}},
-                   {{"TL_GBUFFER_MS", "1"}}) {
+                   {{"TL_GBUFFER_MS", "1"}}),
+      mTransparentShade("tiled-deferred: transparent (tiled forward over the candidate lists)",
+                        {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/tiled_forward.frag"}},
+                        {{"TL_TILE_LAYOUT_TEX3D", "0"}, {"TL_OVERFLOW_ALL_LIGHTS", "1"}}) {
     glGetIntegerv(GL_MAX_IMAGE_SAMPLES, &mMaxImageSamples);
 }
 
@@ -21,12 +24,13 @@ bool TiledDeferredRenderer::reloadShaders(bool force) {
     r |= mGBuffer.reload(force);
     r |= mCullShade.reload(force);
     r |= mCullShadeMs.reload(force);
+    r |= mTransparentShade.reload(force);
     return r;
 }
 
 std::string TiledDeferredRenderer::shaderErrors() const {
     std::string e = mNotice.empty() ? "" : mNotice + "\n";
-    return e + mCandidates.shaderErrors() + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error();
+    return e + mCandidates.shaderErrors() + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error() + mTransparentShade.error();
 }
 
 void TiledDeferredRenderer::render(FrameContext& ctx) {
@@ -52,7 +56,7 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
         s.tileSize = int(TL_DEFERRED_TILE);
         s.overflow = "unbounded";
         s.depthBounds = depthBounded ? ctx.settings.depthBounds : "off";
-        s.transparency = false;   // the transparent pass shades with all lights, no lists of its own
+        // With depth bounds, a second set without the min bound for the transparent pass.
         s.bounds = "sphere";   // conservative: the naive corner method would lose lights at the near plane
         FrameContext c{s, ctx.scene, ctx.targets, ctx.view, ctx.proj, ctx.eye, ctx.frameUbo, ctx.lightSsbo,
                        ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers};
@@ -77,8 +81,8 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
             mGBuffer.bindTextures();
             glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
-            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.tileHeaderBuffer());
-            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.tileIndexBuffer());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.transparentHeaderBuffer());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.transparentIndexBuffer());
             glBindImageTexture(TL_IMG_HDR, mGBuffer.hdrColor(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
             GLuint gx = (GLuint(ctx.targets.width()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
             GLuint gy = (GLuint(ctx.targets.height()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
@@ -87,7 +91,15 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
             glBindImageTexture(TL_IMG_HDR, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
         }
     }
-    mGBuffer.transparentPass(ctx);
+    if (ctx.settings.transparency && ctx.scene.hasTransparent()) {
+        // Transparent surfaces: tiled forward over the candidates (their light rects and, with
+        // depth bounds, only the max bound), not over every light: 1M lights stay affordable.
+        glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.transparentHeaderBuffer());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.transparentIndexBuffer());
+        mGBuffer.transparentPass(ctx, &mTransparentShade.get());
+    }
     restoreDefaultState();
     ctx.timers.shading.end();
 }

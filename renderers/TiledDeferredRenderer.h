@@ -19,7 +19,9 @@
 //   1. candidate lists          timers.tiling (tile_lights / tile_cull compute passes)
 //   2. g-buffer                 timers.depth (depth bounds on: before 1, which reads its depth)
 //   3. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image
-//   4. transparent              forward over ALL lights, blended (inside timers.shading)
+//   4. transparent              tiled forward over the candidate lists (depth bounds on: the
+//                               candidates' second set, max depth bound only), blended, inside
+//                               timers.shading; an overflowed list: all lights for that tile
 // MSAA: the compute pass reads the multisample G-buffer per sample and writes the hdr colour
 // through image2DMS, shading once per pixel where all samples are equal and per sample
 // elsewhere. Where the driver cannot store to multisample images (GL_MAX_IMAGE_SAMPLES below
@@ -47,7 +49,7 @@ public:
 private:
     TiledGpuRenderer mCandidates{TiledGpuRenderer::Mode::Ordered};
     GBuffer mGBuffer;
-    LazyProgram mCullShade, mCullShadeMs;
+    LazyProgram mCullShade, mCullShadeMs, mTransparentShade;
     GLint mMaxImageSamples = 0;
     std::string mNotice;          // why the last frame was refused, empty when it rendered
     bool mNoticePrinted = false;

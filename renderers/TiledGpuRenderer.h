@@ -89,6 +89,10 @@ public:
     std::vector<glm::vec2> tileDepthBounds() const override;
     GLuint tileHeaderBuffer() const override { return mRendered ? mOpaque.headers.id() : 0; }
     GLuint tileIndexBuffer() const override { return mRendered ? mOpaque.indices.id() : 0; }
+    // The lists for transparent surfaces: the second set (max depth bound only) when depth
+    // bounds built one, else the opaque set (no depth bounds: valid for any surface).
+    GLuint transparentHeaderBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.headers.id() : mOpaque.headers.id(); }
+    GLuint transparentIndexBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.indices.id() : mOpaque.indices.id(); }
 
     // Two-level culling above this many lights (ordered mode). Test hook: set it low to
     // compare both schemes on small inputs.

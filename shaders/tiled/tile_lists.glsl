@@ -20,7 +20,7 @@ uvec2 tileOfFragment(vec2 fragCoord) {
     return uvec2(fragCoord) / S;
 }
 
-struct TileRef { uvec2 tile; uint offset; uint count; };
+struct TileRef { uvec2 tile; uint offset; uint count; uint dropped; };
 
 TileRef tileRef(uvec2 t) {
     TileRef r;
@@ -28,10 +28,12 @@ TileRef tileRef(uvec2 t) {
 #if TL_TILE_LAYOUT_TEX3D
     r.offset = 0u;
     r.count = texelFetch(uTileTex, ivec3(t, 0), 0).r;
+    r.dropped = 0u;
 #else
     uvec4 h = tileHeaders[t.y * uFrame.viewport.w + t.x].data;
     r.offset = h.x;
     r.count = h.y;
+    r.dropped = h.z;
 #endif
     return r;
 }
