@@ -12,6 +12,8 @@
 #      (TILELAB_RECT_COUNTS=0) in one run, 1k..1M lights, both scenes; 1M atrium lights with
 #      tiled-deferred / clustered / tiled-gpu, both ways; tiled-deferred with depth-bounded
 #      candidates at 100k / 1M; a 1M tiled-deferred screenshot; the CPU binning benchmark
+#   5: the short call of session 5: tiled-deferred at 1M (depth bounds minmax / off), tiled-gpu vs
+#      atomic at 100k with the rect counts and without, clustered at 1M
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -29,7 +31,7 @@ pack() { [ -n "${TAR_TO:-}" ] && tar czf "$TAR_TO.tmp" -C "$(dirname "$OUT")" "$
 sweep() {   # sweep CAP_S NAME FILE [extra args]
   local cap="$1" name="$2" file="$3"; shift 3
   local t0=$SECONDS
-  timeout -s INT "$cap" $BIN --headless --sweep "$file" --out "$OUT/$name.csv" "$@" 2>>"$OUT/stderr.txt"
+  timeout -s INT -k 10 "$cap" $BIN --headless --sweep "$file" --out "$OUT/$name.csv" "$@" 2>>"$OUT/stderr.txt"
   echo "$name: rc=$? $((SECONDS - t0)) s" >> "$OUT/log.txt"
   pack
 }
@@ -86,6 +88,16 @@ case "$STAGE" in
       --frames 6 --screenshot "$OUT/tiled-deferred-1m.png" --timings "$OUT/tiled-deferred-1m.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
     bench_binning 30
+    ;;
+  5)   # session 5's short call (the ones that matter most for issues 4 and 7, < 130 s)
+    sweep 45 million assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=minmax,off \
+      --sweep-axis lights=1000000 --sweep-axis renderer=tiled-deferred --sweep-axis light_radius=0.5
+    sweep 30 tiling assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=off \
+      --sweep-axis lights=100000 --sweep-axis renderer=tiled-gpu,tiled-gpu-atomic
+    TILELAB_RECT_COUNTS=0 sweep 20 tiling-tested assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium \
+      --sweep-axis depth_bounds=off --sweep-axis lights=100000 --sweep-axis renderer=tiled-gpu
+    sweep 25 clustered assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=off \
+      --sweep-axis lights=1000000 --sweep-axis renderer=clustered --sweep-axis light_radius=0.5
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
