@@ -22,11 +22,14 @@
 //           variant runs it 4 lights per SSE op), else the exact near-clipped projection.
 //   Fast, Drop, plain rects (refineRows off or a corner method): lights in chunks per thread
 //           (bounds, compacted tile rects, band lists of 4 tile rows), then bands handed out
-//           dynamically: per light O(1) on a 2D difference grid (exact dropped counts), summed
-//           first; a band with no full tile and dense lists is filled row by row in an L1-sized
-//           scratch and copied out (each list written once, front to back); otherwise each light
-//           walks only its rows / tiles that are not full yet (union-find skip) -- so a saturated
-//           scene costs O(lights + stored refs), not O(light-tile pairs).
+//           dynamically, twice: first per light O(1) on a 2D difference grid (exact candidate and
+//           dropped counts, the band's kept total); after a prefix sum over the bands, each band
+//           writes its tiles' offsets (compact lists: tile after tile, no fixed `depth` stride)
+//           and its ids -- a band with no full tile straight into the lists row by row, else
+//           each light walks only its rows / tiles that are not full yet (union-find skip,
+//           stopping once the band is full) -- so a saturated scene costs O(lights + stored
+//           refs), not O(light-tile pairs). The fast Drop lists are compact, the thesis loop's
+//           fixed (offset = tile * depth); read them through TileLists::offset / list().
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           pool of `threads` (the caller is thread 0), one parallel region per frame:
 //             A  lights split in equal chunks: cull + bounds, records stored compacted,
@@ -36,10 +39,10 @@
 //                computed here while the light's record is hot, 8 bytes per entry)
 //             B  rows handed out dynamically; a row owns its tiles, so no atomics: the
 //                lists come out in ascending id whatever the thread count.
-//                Drop counts candidates with a difference array first; a row with no full
-//                tile and dense lists goes through an L1-sized scratch (as the bands above),
-//                otherwise full tiles are skipped with a "next non-full tile" union-find, so
-//                saturated scenes cost O(lights) per row.
+//                Drop: every row counts its candidates first (difference array), then after a
+//                prefix sum over the rows fills its compact lists: straight in when no tile
+//                of the row is full, else skipping full tiles with a "next non-full tile"
+//                union-find, so saturated scenes cost O(lights) per row.
 //             (Unbounded adds a prefix sum over tiles and a fill pass.)
 //
 // Importance of light L for tile T (Importance policy):

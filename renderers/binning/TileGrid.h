@@ -70,7 +70,9 @@ struct TileLists {
     uint32_t depth = 0;                      // capacity per tile (Drop/Importance)
     OverflowPolicy policy = OverflowPolicy::Drop;
     std::vector<uint32_t> offset, count, dropped;  // one per tile
-    std::vector<uint32_t> indices;           // list of tile t = indices[offset[t] .. offset[t]+count[t])
+    // List of tile t = indices[offset[t] .. offset[t]+count[t]). Layouts differ by producer (fixed
+    // offset = t * depth, or compact tile after tile): never assume one, read through offset.
+    std::vector<uint32_t> indices;
     uint32_t visibleLights = 0;              // lights that passed the sphere-vs-frustum cull
 
     std::span<const uint32_t> list(uint32_t t) const { return {indices.data() + offset[t], count[t]}; }
