@@ -368,9 +368,10 @@ struct CpuBinner::Impl {
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     uint32_t bandRows = 1, bandCount = 1;
     std::vector<uint32_t> bandStart, bandList;  // rect slots of the lights touching each band
-    std::vector<uint32_t> bandCand;          // per tile: candidates (stored + dropped), countBand
-    std::vector<uint64_t> bandKept, bandOffset;  // per band: ids it stores; where they start
-    std::vector<uint8_t> bandSaturates;      // per band: some tile has more candidates than depth
+    // Compact Drop lists, per "line" (a band of the plain-rects path, a row of the row path):
+    std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countRow
+    std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
+    std::vector<uint8_t> lineSaturates;      // per line: some tile has more candidates than depth
     std::atomic<uint32_t> nextFill{0};
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
@@ -412,6 +413,9 @@ struct CpuBinner::Impl {
     void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk,
                     uint32_t* bandCounts);
+    void prepareLines(uint32_t lines, uint32_t tiles);
+    void packLines(uint32_t lines, TileLists& out);
+    void compactHeaders(uint32_t line, size_t firstTile, uint32_t tiles, uint32_t depth, TileLists& out) const;
     void countBand(uint32_t band, Scratch& s, const FrameCtx& f);
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -576,6 +580,43 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
     }
 }
 
+void CpuBinner::Impl::prepareLines(uint32_t lines, uint32_t tiles)
+{
+    growTo(lineCand, tiles);
+    growTo(lineKept, lines);
+    growTo(lineOffset, lines);
+    growTo(lineSaturates, lines);
+}
+
+// Between the two passes (one thread): each line's lists start where the previous line's end;
+// the index list is sized to the total.
+void CpuBinner::Impl::packLines(uint32_t lines, TileLists& out)
+{
+    uint64_t pos = 0;
+    for (uint32_t l = 0; l < lines; ++l) {
+        lineOffset[l] = pos;
+        pos += lineKept[l];
+    }
+    assert(pos <= 0xffffffffu);
+    out.indices.resize(size_t(pos));
+}
+
+// Pass 2 of a line: its tiles [firstTile, firstTile + tiles) get consecutive offsets from the
+// line's start, and dropped = candidates - min(candidates, depth).
+void CpuBinner::Impl::compactHeaders(uint32_t line, size_t firstTile, uint32_t tiles, uint32_t depth, TileLists& out) const
+{
+    const uint32_t* cand = lineCand.data() + firstTile;
+    uint32_t* offset = out.offset.data() + firstTile;
+    uint32_t* dropped = out.dropped.data() + firstTile;
+    uint32_t off = uint32_t(lineOffset[line]);
+    for (uint32_t t = 0; t < tiles; ++t) {
+        offset[t] = off;
+        const uint32_t kept = std::min(cand[t], depth);
+        dropped[t] = cand[t] - kept;
+        off += kept;
+    }
+}
+
 // Drop, pass 1 of a row (refineRows: the spans A2 stored): candidates per tile on a difference
 // array, the row's kept total (its extent in the compact lists) and whether a tile saturates.
 void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
@@ -591,7 +632,7 @@ void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
         ++diff[rl[e].tx0];
         --diff[rl[e].tx1 + 1];
     }
-    uint32_t* cand = bandCand.data() + size_t(row) * n;
+    uint32_t* cand = lineCand.data() + size_t(row) * n;
     uint32_t maxCand = 0;
     uint64_t kept = 0;
     int32_t run = 0;
@@ -601,8 +642,8 @@ void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
         maxCand = std::max(maxCand, cand[x]);
         kept += std::min(cand[x], depth);
     }
-    bandKept[row] = kept;
-    bandSaturates[row] = maxCand > depth;
+    lineKept[row] = kept;
+    lineSaturates[row] = maxCand > depth;
 }
 
 // Drop, pass 2 of a row: compact offsets from the row's start, counts and dropped counts from
@@ -612,20 +653,12 @@ void CpuBinner::Impl::fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, T
 {
     const uint32_t n = f.grid.tilesX, base = row * n, depth = f.depth;
     const uint32_t e0 = rowStart[row], e1 = rowStart[row + 1];
-    const uint32_t* cand = bandCand.data() + base;
-    uint32_t* offset = out.offset.data() + base;
+    compactHeaders(row, base, n, depth, out);
+    const uint32_t* offset = out.offset.data() + base;
     uint32_t* count = out.count.data() + base;
-    uint32_t* dropped = out.dropped.data() + base;
-    uint32_t off = uint32_t(bandOffset[row]);
-    for (uint32_t x = 0; x < n; ++x) {
-        offset[x] = off;
-        const uint32_t kept = std::min(cand[x], depth);
-        dropped[x] = cand[x] - kept;
-        off += kept;
-    }
     const RowEntry* rl = rowSpans.data();
     uint32_t* idx = out.indices.data();
-    if (!bandSaturates[row]) {
+    if (!lineSaturates[row]) {
         growTo(s.cur, n);
         uint32_t* cur = s.cur.data();
         std::copy(offset, offset + n, cur);
@@ -732,7 +765,7 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
 }
 
 // Pass 1 of a band: candidates per tile, O(1) per light on a 2D difference grid, summed into
-// bandCand before any list is written; the band's kept total (sum of min(candidates, depth): the
+// lineCand before any list is written; the band's kept total (sum of min(candidates, depth): the
 // compact layout's extent) and whether any of its tiles saturates.
 void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
 {
@@ -758,7 +791,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     uint64_t kept = 0;
     int32_t* col = s.col.data();
     std::fill(col, col + stride, 0);
-    uint32_t* cand = bandCand.data() + size_t(r0) * n;
+    uint32_t* cand = lineCand.data() + size_t(r0) * n;
     for (uint32_t y = 0; y < nr; ++y) {
         int32_t run = 0;
         for (uint32_t x = 0; x < n; ++x) {
@@ -769,11 +802,11 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
             kept += std::min(uint32_t(run), depth);
         }
     }
-    bandKept[band] = kept;
-    bandSaturates[band] = maxCand > depth;
+    lineKept[band] = kept;
+    lineSaturates[band] = maxCand > depth;
 }
 
-// Pass 2 of a band, once every band's total is known (bandKept scanned into bandKept offsets):
+// Pass 2 of a band, once every band's total is known (packLines):
 // compact offsets for its tiles (row-major from the band's start), counts and dropped counts
 // (known from the candidates: kept = min(candidates, depth)), then the ids.
 void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
@@ -785,17 +818,8 @@ void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, Til
     growTo(s.bandRects, e1 - e0);  // the band's rects, gathered once for the fill below
     TileRect* br = s.bandRects.data();
     for (uint32_t e = e0; e < e1; ++e) br[e - e0] = rects[bandList[e]];
-    const uint32_t* cand = bandCand.data() + size_t(r0) * n;
-    uint32_t* offset = out.offset.data() + size_t(r0) * n;
-    uint32_t* dropped = out.dropped.data() + size_t(r0) * n;
-    uint32_t off = uint32_t(bandOffset[band]);
-    for (uint32_t t = 0; t < nr * n; ++t) {
-        offset[t] = off;
-        const uint32_t kept = std::min(cand[t], depth);
-        dropped[t] = cand[t] - kept;
-        off += kept;
-    }
-    if (!bandSaturates[band]) sweepBand(band, s, f, out);
+    compactHeaders(band, size_t(r0) * n, nr * n, depth, out);
+    if (!lineSaturates[band]) sweepBand(band, s, f, out);
     else fillBandSaturated(band, s, f, out);
 }
 
@@ -877,10 +901,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(rowCount, size_t(threads) * bandCount);
     growTo(rowCursor, size_t(threads) * bandCount);
     growTo(bandStart, bandCount + 1);
-    growTo(bandCand, f.grid.tileCount());
-    growTo(bandKept, bandCount);
-    growTo(bandOffset, bandCount);
-    growTo(bandSaturates, bandCount);
+    prepareLines(bandCount, f.grid.tileCount());
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
     nextFill.store(0, std::memory_order_relaxed);
@@ -914,15 +935,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         Scratch& sc = scratch[tid];
         for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;) countBand(b, sc, f);
         barrier();
-        if (tid == 0) {   // compact layout: bands one after the other, tiles row-major inside
-            uint64_t pos = 0;
-            for (uint32_t b = 0; b < bands; ++b) {
-                bandOffset[b] = pos;
-                pos += bandKept[b];
-            }
-            assert(pos <= 0xffffffffu);
-            out.indices.resize(size_t(pos));
-        }
+        if (tid == 0) packLines(bands, out);   // bands one after the other, tiles row-major inside
         barrier();
         for (uint32_t b; (b = nextFill.fetch_add(1, std::memory_order_relaxed)) < bandCount;) fillBand(b, sc, f, out);
     };
@@ -950,12 +963,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     growTo(chunkVisible, threads);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     const bool drop = options.overflow == OverflowPolicy::Drop;
-    if (drop) {
-        growTo(bandCand, tiles);
-        growTo(bandKept, rows);
-        growTo(bandOffset, rows);
-        growTo(bandSaturates, rows);
-    }
+    if (drop) prepareLines(rows, tiles);
     nextRow.store(0, std::memory_order_relaxed);
     nextFill.store(0, std::memory_order_relaxed);
 
@@ -1014,15 +1022,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
         if (drop) {   // compact lists: counts of every row, offsets, then the ids
             for (uint32_t row; (row = nextRow.fetch_add(1, std::memory_order_relaxed)) < rows;) countRow(row, sc, f);
             barrier();
-            if (tid == 0) {
-                uint64_t pos = 0;
-                for (uint32_t row = 0; row < rows; ++row) {
-                    bandOffset[row] = pos;
-                    pos += bandKept[row];
-                }
-                assert(pos <= 0xffffffffu);
-                out.indices.resize(size_t(pos));
-            }
+            if (tid == 0) packLines(rows, out);
             barrier();
             for (uint32_t row; (row = nextFill.fetch_add(1, std::memory_order_relaxed)) < rows;) fillRowDrop(row, sc, f, out);
             return;
