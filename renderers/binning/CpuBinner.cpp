@@ -9,8 +9,15 @@
 #include <atomic>
 #include <cassert>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <thread>
 #include <vector>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define TL_ROW_SWEEP_AVX512 1
+#endif
 
 #include "SphereSoa.h"
 #include "light_bounds.h"
@@ -282,8 +289,12 @@ struct Scratch {
     // non-full tile; full tiles. cur: list cursors of a row (sweepBand, fillRowDrop).
     std::vector<int32_t> bandDiff, col;
     std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band histograms
-    std::vector<TileRect> bandRects;
     std::vector<uint32_t> bandNext, rowNext, rowFull;
+    // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
+    // nothing): a band's rects (sweepBand, fillBandSaturated) or a row's spans (fillRowDrop).
+    // (the band's rects as arrays, or the row's spans; then the lights a segment gathered)
+    std::vector<uint32_t> swId, segId;
+    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -351,7 +362,218 @@ inline void appendSpan(uint32_t* __restrict idx, uint32_t* __restrict cur, uint3
     for (; x <= x1; ++x) idx[cur[x]++] = id;
 }
 
+// The vector row sweep (x86-64 with AVX-512F, chosen at run time): a row's lists tile by tile
+// instead of light by light. For each tile, the row's lights (ascending id) are tested 16 per
+// step against the tile and the ids of those covering it are compressed, in order, and stored
+// with a mask straight into the tile's list: sequential writes, no branch per light, no list
+// cursors (appendSpan's overlapping cursor loads and stores stall store forwarding), and a tile
+// stops at `depth` ids, which are then the first `depth` in id order: Drop's first come, first
+// kept, without the light-major walk over saturated rows. Optionally the row is first cut into
+// segments of ROW_SWEEP_SEGMENT tiles and each segment's lights compressed out, so a tile tests
+// only the lights overlapping its segment. planRowSweep picks per row whichever of appending,
+// walking, the whole-row sweep and the segmented sweep its cost model says is cheapest; the
+// lists are the same whichever runs.
+constexpr uint32_t ROW_SWEEP_LANES = 16, ROW_SWEEP_SEGMENT = 16;
+std::atomic<int> gRowSweep{-1};  // -1: not decided yet; 0: off; 1: on
+
+bool rowSweepEnabled()
+{
+    int v = gRowSweep.load(std::memory_order_relaxed);
+    if (v >= 0) return v == 1;
+    v = 0;
+#if defined(TL_ROW_SWEEP_AVX512)
+    const char* env = std::getenv("TILELAB_CPU_AVX512");
+    const bool allowed = !(env && std::strcmp(env, "0") == 0);
+    v = allowed && __builtin_cpu_supports("avx512f") ? 1 : 0;
+#endif
+    gRowSweep.store(v, std::memory_order_relaxed);
+    return v == 1;
+}
+
+// How one row's lists get built. segment: 0 = not by the sweep (the caller appends or walks);
+// n or more = every tile tests all the input's lights; else the segment width.
+struct RowPlan {
+    uint32_t segment = 0;
+};
+
+// The cost model, in rough cycles (measured on the 2-core AVX-512 VM of docs/RESULTS.md):
+// appendSpan 4 per id, the saturated walk 10 per id it keeps, a sweep step (16 lights against
+// one tile) 5, a segment-gather step (16 lights against a segment, three compressed stores) 10.
+// A row of n tiles whose candidate counts are cand[], covered by m of the `scanned` input
+// lights, lists capped at `depth`.
+inline RowPlan planRowSweep(uint32_t n, uint32_t m, uint32_t scanned, const uint32_t* cand, uint32_t depth)
+{
+    RowPlan plan;
+    if (!rowSweepEnabled() || m == 0) return plan;
+    auto steps = [](uint64_t lights) { return (lights + ROW_SWEEP_LANES - 1) / ROW_SWEEP_LANES; };
+    uint64_t ids = 0, kept = 0;
+    bool saturates = false;
+    for (uint32_t x = 0; x < n; ++x) {
+        ids += cand[x];
+        kept += std::min(cand[x], depth);
+        saturates |= cand[x] > depth;
+    }
+    const uint64_t segments = (n + ROW_SWEEP_SEGMENT - 1) / ROW_SWEEP_SEGMENT;
+    const uint64_t perSegment = (ids + uint64_t(m) * (ROW_SWEEP_SEGMENT - 1)) / (ROW_SWEEP_SEGMENT * segments);
+    // A tile with c > depth candidates stops after about depth / c of the lights it scans.
+    uint64_t whole = 0, segmented = segments * steps(scanned) * 10;
+    for (uint32_t x = 0; x < n; ++x) {
+        const uint64_t c = cand[x];
+        whole += 5 * steps(c > depth ? uint64_t(scanned) * depth / c : scanned);
+        segmented += 5 * steps(c > depth ? perSegment * depth / c : perSegment);
+    }
+    const uint64_t other = saturates ? 10 * kept : 4 * ids;
+    if (std::min(whole, segmented) < other) plan.segment = whole <= segmented ? n : ROW_SWEEP_SEGMENT;
+    return plan;
+}
+
+inline void reserveSweep(Scratch& s, uint32_t lights)
+{
+    const size_t n = size_t(lights) + ROW_SWEEP_LANES;
+    for (auto* v : {&s.swX0, &s.swX1, &s.segX0, &s.segX1}) growTo(*v, n);
+    growTo(s.swId, n);
+    growTo(s.segId, n);
+}
+inline void padSweep(uint32_t* id, int32_t* x0, int32_t* x1, uint32_t m)
+{
+    for (uint32_t e = m; e % ROW_SWEEP_LANES; ++e) {
+        id[e] = 0;
+        x0[e] = INT32_MAX;
+        x1[e] = -1;
+    }
+}
+// A row's spans (empty ones skipped) as the sweep input; returns how many.
+inline uint32_t rowSweepInput(Scratch& s, const RowEntry* es, uint32_t ne)
+{
+    reserveSweep(s, ne);
+    uint32_t m = 0;
+    for (uint32_t e = 0; e < ne; ++e) {
+        if (es[e].tx0 > es[e].tx1) continue;
+        s.swId[m] = es[e].id;
+        s.swX0[m] = es[e].tx0;
+        s.swX1[m] = es[e].tx1;
+        ++m;
+    }
+    padSweep(s.swId.data(), s.swX0.data(), s.swX1.data(), m);
+    return m;
+}
+// A band's rects as the sweep input (rows tested per light).
+inline void bandSweepInput(Scratch& s, const TileRect* br, uint32_t ne)
+{
+    reserveSweep(s, ne);
+    growTo(s.swY0, size_t(ne) + ROW_SWEEP_LANES);
+    growTo(s.swY1, size_t(ne) + ROW_SWEEP_LANES);
+    for (uint32_t e = 0; e < ne; ++e) {
+        s.swId[e] = br[e].id;
+        s.swX0[e] = br[e].tx0;
+        s.swX1[e] = br[e].tx1;
+        s.swY0[e] = br[e].ty0;
+        s.swY1[e] = br[e].ty1;
+    }
+    padSweep(s.swId.data(), s.swX0.data(), s.swX1.data(), ne);
+    for (uint32_t e = ne; e % ROW_SWEEP_LANES; ++e) s.swY0[e] = INT32_MAX, s.swY1[e] = -1;
+}
+
+#if defined(TL_ROW_SWEEP_AVX512)
+// Tiles [x0, x1) of row y, each tested against lights [0, m) of (id, lo, hi) (and, RowTest, the
+// rows [ylo, yhi]; padded to whole steps), keeping at most `depth` ids per tile.
+template <bool RowTest>
+__attribute__((target("avx512f,popcnt"))) inline void
+sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const int32_t* lo, const int32_t* hi,
+                 const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth, const uint32_t* offset,
+                 uint32_t* count, uint32_t* idx)
+{
+    const __m512i vy = _mm512_set1_epi32(y);
+#define TL_COVERS(c, vx)                                                                                       \
+    (__mmask16(_mm512_cmple_epi32_mask(_mm512_loadu_si512(lo + (c)), vx) &                                     \
+               _mm512_cmpge_epi32_mask(_mm512_loadu_si512(hi + (c)), vx)) &                                    \
+     (RowTest ? __mmask16(_mm512_cmple_epi32_mask(_mm512_loadu_si512(ylo + (c)), vy) &                          \
+                          _mm512_cmpge_epi32_mask(_mm512_loadu_si512(yhi + (c)), vy))                           \
+              : __mmask16(0xffff)))
+    for (uint32_t x = x0; x < x1; ++x) {
+        const __m512i vx = _mm512_set1_epi32(int32_t(x));
+        uint32_t* o = idx + offset[x];
+        uint32_t k = 0, c = 0;
+        // Whole steps while a step cannot pass the depth (the running length is the only
+        // loop-carried value), then steps clamped to the room left.
+        for (; c < m && k + ROW_SWEEP_LANES <= depth; c += ROW_SWEEP_LANES) {
+            const __mmask16 in = TL_COVERS(c, vx);
+            const uint32_t p = uint32_t(__builtin_popcount(in));
+            _mm512_mask_storeu_epi32(o + k, __mmask16((1u << p) - 1u),
+                                     _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(id + c)));
+            k += p;
+        }
+        for (; c < m && k < depth; c += ROW_SWEEP_LANES) {
+            const __mmask16 in = TL_COVERS(c, vx);
+            const uint32_t p = std::min(uint32_t(__builtin_popcount(in)), depth - k);
+            _mm512_mask_storeu_epi32(o + k, __mmask16((1u << p) - 1u),
+                                     _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(id + c)));
+            k += p;
+        }
+        count[x] = k;
+    }
+#undef TL_COVERS
+}
+
+// Tiles 0..n-1 of row y from the sweep input's m lights (RowTest: a band's, else the row's), by
+// `plan`.
+template <bool RowTest>
+__attribute__((target("avx512f,popcnt"))) void
+sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan, const uint32_t* offset,
+               uint32_t* count, uint32_t* idx)
+{
+    const uint32_t* ids = s.swId.data();
+    const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data();
+    const int32_t *y0 = RowTest ? s.swY0.data() : nullptr, *y1 = RowTest ? s.swY1.data() : nullptr;
+    if (plan.segment >= n)
+        return sweepTilesAvx512<RowTest>(0, n, y, ids, x0, x1, y0, y1, m, depth, offset, count, idx);
+    uint32_t* sid = s.segId.data();   // the segment's lights
+    int32_t *sx0 = s.segX0.data(), *sx1 = s.segX1.data();
+    const __m512i vy = _mm512_set1_epi32(y);
+    for (uint32_t seg = 0; seg < n; seg += plan.segment) {
+        const uint32_t end = std::min(n, seg + plan.segment);
+        const __m512i lo = _mm512_set1_epi32(int32_t(seg)), hi = _mm512_set1_epi32(int32_t(end - 1));
+        uint32_t ms = 0;
+        for (uint32_t c = 0; c < m; c += ROW_SWEEP_LANES) {
+            const __m512i a = _mm512_loadu_si512(x0 + c), b = _mm512_loadu_si512(x1 + c);
+            __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
+            if constexpr (RowTest)
+                in &= _mm512_cmple_epi32_mask(_mm512_loadu_si512(y0 + c), vy) &
+                      _mm512_cmpge_epi32_mask(_mm512_loadu_si512(y1 + c), vy);
+            _mm512_mask_compressstoreu_epi32(sid + ms, in, _mm512_loadu_si512(ids + c));
+            _mm512_mask_compressstoreu_epi32(sx0 + ms, in, a);
+            _mm512_mask_compressstoreu_epi32(sx1 + ms, in, b);
+            ms += uint32_t(__builtin_popcount(in));
+        }
+        padSweep(sid, sx0, sx1, ms);
+        sweepTilesAvx512<false>(seg, end, y, sid, sx0, sx1, nullptr, nullptr, ms, depth, offset, count, idx);
+    }
+}
+#endif
+
+// Row y's lists (tiles 0..n-1 at offset / count) from the sweep input's first m lights
+// (planRowSweep chose a sweep; bandInput: the input is a band's rects, so rows are tested too).
+inline void sweepRowLists(Scratch& s, bool bandInput, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan,
+                          const uint32_t* offset, uint32_t* count, uint32_t* idx)
+{
+#if defined(TL_ROW_SWEEP_AVX512)
+    if (bandInput) sweepRowAvx512<true>(s, m, y, n, depth, plan, offset, count, idx);
+    else sweepRowAvx512<false>(s, m, y, n, depth, plan, offset, count, idx);
+#else
+    (void)s, (void)bandInput, (void)m, (void)y, (void)n, (void)depth, (void)plan, (void)offset, (void)count, (void)idx;
+    assert(false && "planRowSweep never chooses the sweep without it");
+#endif
+}
+
 }  // namespace
+
+bool setVectorRowSweep(bool allowed)
+{
+    gRowSweep.store(0, std::memory_order_relaxed);
+    if (!allowed) return false;
+    gRowSweep.store(-1, std::memory_order_relaxed);
+    return rowSweepEnabled();
+}
 
 // ---- Impl -------------------------------------------------------------------------------
 struct CpuBinner::Impl {
@@ -367,11 +589,13 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> chunkEnd, chunkVisible;
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     uint32_t bandRows = 1, bandCount = 1;
-    std::vector<uint32_t> bandStart, bandList;  // rect slots of the lights touching each band
+    std::vector<uint32_t> bandStart;         // per band: where its rects start in bandRects
+    std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
     // Compact Drop lists, per "line" (a band of the plain-rects path, a row of the row path):
     std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countRow
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint8_t> lineSaturates;      // per line: some tile has more candidates than depth
+    std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::atomic<uint32_t> nextFill{0};
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
@@ -658,6 +882,11 @@ void CpuBinner::Impl::fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, T
     uint32_t* count = out.count.data() + base;
     const RowEntry* rl = rowSpans.data();
     uint32_t* idx = out.indices.data();
+    if (const RowPlan plan = planRowSweep(n, e1 - e0, e1 - e0, lineCand.data() + base, depth); plan.segment) {
+        const uint32_t m = rowSweepInput(s, rl + e0, e1 - e0);
+        sweepRowLists(s, false, m, int32_t(row), n, depth, plan, offset, count, idx);
+        return;
+    }
     if (!lineSaturates[row]) {
         growTo(s.cur, n);
         uint32_t* cur = s.cur.data();
@@ -778,15 +1007,19 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     int32_t* diff = s.bandDiff.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
     const int br0 = int(r0), br1 = int(r1) - 1;
+    int32_t rowDiff[BAND_ROWS + 1] = {};   // lights per row of the band
     for (uint32_t e = e0; e < e1; ++e) {
-        const TileRect& l = rects[bandList[e]];
+        const TileRect& l = bandRects[e];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
         const uint32_t x0 = uint32_t(l.tx0), x1 = uint32_t(l.tx1);
         diff[y0 * stride + x0] += 1;
         diff[y0 * stride + x1 + 1] -= 1;
         diff[(y1 + 1) * stride + x0] -= 1;
         diff[(y1 + 1) * stride + x1 + 1] += 1;
+        ++rowDiff[y0];
+        --rowDiff[y1 + 1];
     }
+    for (uint32_t y = 0, run = 0; y < nr; ++y) rowLights[r0 + y] = run += uint32_t(rowDiff[y]);
     uint32_t maxCand = 0;
     uint64_t kept = 0;
     int32_t* col = s.col.data();
@@ -814,10 +1047,6 @@ void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, Til
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX, depth = f.depth;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
-    const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
-    growTo(s.bandRects, e1 - e0);  // the band's rects, gathered once for the fill below
-    TileRect* br = s.bandRects.data();
-    for (uint32_t e = e0; e < e1; ++e) br[e - e0] = rects[bandList[e]];
     compactHeaders(band, size_t(r0) * n, nr * n, depth, out);
     if (!lineSaturates[band]) sweepBand(band, s, f, out);
     else fillBandSaturated(band, s, f, out);
@@ -833,19 +1062,27 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
     const uint32_t n = g.tilesX;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     const uint32_t ne = bandStart[band + 1] - bandStart[band];
-    const TileRect* br = s.bandRects.data();  // gathered by fillBand
+    const TileRect* br = bandRects.data() + bandStart[band];
     growTo(s.cur, n);
     uint32_t* __restrict cur = s.cur.data();
     uint32_t* __restrict idx = out.indices.data();
+    bool input = false;   // the band's rects as the sweep's input, made on first use
     for (uint32_t yy = 0; yy < nr; ++yy) {
         const int y = int(r0 + yy);
         const uint32_t* offset = out.offset.data() + size_t(r0 + yy) * n;
+        uint32_t* count = out.count.data() + size_t(r0 + yy) * n;
+        const RowPlan plan = planRowSweep(n, rowLights[r0 + yy], ne, lineCand.data() + size_t(r0 + yy) * n, f.depth);
+        if (plan.segment) {
+            if (!input) bandSweepInput(s, br, ne);
+            input = true;
+            sweepRowLists(s, true, ne, y, n, f.depth, plan, offset, count, idx);
+            continue;
+        }
         std::copy(offset, offset + n, cur);
         for (uint32_t e = 0; e < ne; ++e) {
             if (br[e].ty0 > y || br[e].ty1 < y) continue;
             appendSpan(idx, cur, br[e].id, br[e].tx0, br[e].tx1);
         }
-        uint32_t* count = out.count.data() + size_t(r0 + yy) * n;
         for (uint32_t x = 0; x < n; ++x) count[x] = cur[x] - offset[x];
     }
 }
@@ -864,17 +1101,33 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
     uint32_t* next = s.bandNext.data();
     uint32_t* rowNext = s.rowNext.data();
     uint32_t* rowFull = s.rowFull.data();
-    for (uint32_t y = 0; y < nr; ++y)
-        for (uint32_t x = 0; x <= n; ++x) next[y * stride + x] = x;
-    for (uint32_t y = 0; y <= nr; ++y) rowNext[y] = y;
-    std::fill(rowFull, rowFull + nr, 0u);
     uint32_t* count = out.count.data() + size_t(r0) * n;
-    std::fill(count, count + size_t(nr) * n, 0u);
     const uint32_t* offset = out.offset.data() + size_t(r0) * n;
     uint32_t* indices = out.indices.data();
     const int br0 = int(r0), br1 = int(r1) - 1;
-    const TileRect* br = s.bandRects.data();  // gathered by fillBand
-    for (uint32_t e = 0, eEnd = bandStart[band + 1] - bandStart[band]; e < eEnd; ++e) {
+    const TileRect* br = bandRects.data() + bandStart[band];
+    const uint32_t ne = bandStart[band + 1] - bandStart[band];
+    // Rows the vector sweep builds (planRowSweep) are done first and count as full for the walk.
+    bool input = false;
+    uint32_t walked = 0;
+    for (uint32_t y = 0; y < nr; ++y) {
+        rowNext[y] = y;
+        const RowPlan plan = planRowSweep(n, rowLights[r0 + y], ne, lineCand.data() + size_t(r0 + y) * n, depth);
+        if (plan.segment) {
+            if (!input) bandSweepInput(s, br, ne);
+            input = true;
+            sweepRowLists(s, true, ne, int32_t(r0 + y), n, depth, plan, offset + y * n, count + y * n, indices);
+            rowNext[y] = y + 1;
+            continue;
+        }
+        ++walked;
+        for (uint32_t x = 0; x <= n; ++x) next[y * stride + x] = x;
+        std::fill(count + y * n, count + (y + 1) * n, 0u);
+        rowFull[y] = 0;
+    }
+    rowNext[nr] = nr;
+    if (walked == 0) return;
+    for (uint32_t e = 0; e < ne; ++e) {
         if ((e & 63) == 0 && findNonFull(rowNext, 0) >= nr) break;   // every row full: the rest only drops
         const TileRect l = br[e];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
@@ -902,6 +1155,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(rowCursor, size_t(threads) * bandCount);
     growTo(bandStart, bandCount + 1);
     prepareLines(bandCount, f.grid.tileCount());
+    growTo(rowLights, rows);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
     nextFill.store(0, std::memory_order_relaxed);
@@ -924,13 +1178,13 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
                 }
             }
             bandStart[bands] = pos;
-            growTo(bandList, pos);
+            growTo(bandRects, pos);
         }
         barrier();
         uint32_t* cur = rowCursor.data() + size_t(tid) * bands;
         for (size_t e = i0; e < chunkEnd[tid]; ++e)
             for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
-                bandList[cur[b]++] = uint32_t(e);
+                bandRects[cur[b]++] = rects[e];
         barrier();
         Scratch& sc = scratch[tid];
         for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;) countBand(b, sc, f);

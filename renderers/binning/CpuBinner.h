@@ -106,4 +106,9 @@ private:
     std::unique_ptr<Impl> mImpl;
 };
 
+// The fast variant's vector row sweep (x86-64 AVX-512, used where the CPU has it and
+// TILELAB_CPU_AVX512 is not 0; same lists either way): tests and A/B runs turn it off or back on.
+// Returns whether it is now in use.
+bool setVectorRowSweep(bool allowed);
+
 }  // namespace tl::binning

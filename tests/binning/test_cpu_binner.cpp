@@ -423,6 +423,37 @@ TEST(CpuBinnerDeterminism, FastScratchPathsMatchThesis)
     }
 }
 
+// The vector row sweep (AVX-512, where the CPU has it) and the scalar appends / walks it replaces
+// give the same lists as the thesis loop, in order: dense scenes with deep lists (no tile full,
+// the sweep over wide rows) and shallow ones (every row saturated, the sweep stopping at depth),
+// plain rects and rows, one and two threads.
+TEST(CpuBinnerDeterminism, RowSweepAndScalarPathsMatchThesis)
+{
+    const bool haveSweep = setVectorRowSweep(true);
+    if (!haveSweep) std::printf("note: no AVX-512 on this CPU: only the scalar paths run\n");
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    for (uint32_t seed = 1; seed <= 2; ++seed) {
+        const Scene s = test::randomScene(seed * 977, g, 9001);
+        for (bool refine : {false, true}) {
+            for (uint32_t depth : {4096u, 200u, 7u, 1u}) {
+                const TileLists a = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, refine));
+                for (bool sweep : {false, true}) {
+                    if (sweep && !haveSweep) continue;
+                    setVectorRowSweep(sweep);
+                    for (int threads : {1, 2}) {
+                        const TileLists b = binScene(
+                            s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, refine, threads));
+                        ASSERT_TRUE(test::sameLists(a, b)) << "sweep " << sweep << " refine " << refine << " depth " << depth
+                                                           << " threads " << threads << " seed " << seed;
+                        ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
+                    }
+                }
+                setVectorRowSweep(true);
+            }
+        }
+    }
+}
+
 // Plain rects without drops equal the Unbounded candidate counts: dropped = candidates - kept,
 // tile by tile, also when whole rows saturate (depth 1 on a dense scene).
 TEST(CpuBinnerPolicies, FastPlainRectsDroppedIsExact)
