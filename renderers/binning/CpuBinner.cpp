@@ -277,6 +277,13 @@ inline uint32_t selectTop(Candidate* c, uint32_t n, uint32_t depth, uint32_t* ou
     return n;
 }
 
+// One tile row's candidates: their sum, the sum of min(candidates, depth) (the ids it keeps) and
+// whether any tile has more than depth.
+struct RowStats {
+    uint64_t ids = 0, kept = 0;
+    bool saturates = false;
+};
+
 // Per-thread scratch, grown on demand and kept across frames.
 struct Scratch {
     std::vector<uint32_t> next;      // union-find "next non-full tile" of a row
@@ -287,7 +294,7 @@ struct Scratch {
     // Drop on plain rects (binFastRects): countBand's 2D difference grid and column sums;
     // fillBand's gathered rects; fillBandSaturated: per band row, next non-full tile; rows with a
     // non-full tile; full tiles. cur: list cursors of a row (sweepBand, fillRowDrop).
-    std::vector<int32_t> bandDiff, col;
+    std::vector<int32_t> bandDiff;
     std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band histograms
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
@@ -401,28 +408,26 @@ struct RowPlan {
 // one tile) 5, a segment-gather step (16 lights against a segment, three compressed stores) 10.
 // A row of n tiles whose candidate counts are cand[], covered by m of the `scanned` input
 // lights, lists capped at `depth`.
-inline RowPlan planRowSweep(uint32_t n, uint32_t m, uint32_t scanned, const uint32_t* cand, uint32_t depth)
+inline RowPlan planRowSweep(uint32_t n, uint32_t m, uint32_t scanned, const uint32_t* cand, uint32_t depth,
+                            const RowStats& row)
 {
     RowPlan plan;
     if (!rowSweepEnabled() || m == 0) return plan;
     auto steps = [](uint64_t lights) { return (lights + ROW_SWEEP_LANES - 1) / ROW_SWEEP_LANES; };
-    uint64_t ids = 0, kept = 0;
-    bool saturates = false;
-    for (uint32_t x = 0; x < n; ++x) {
-        ids += cand[x];
-        kept += std::min(cand[x], depth);
-        saturates |= cand[x] > depth;
-    }
     const uint64_t segments = (n + ROW_SWEEP_SEGMENT - 1) / ROW_SWEEP_SEGMENT;
-    const uint64_t perSegment = (ids + uint64_t(m) * (ROW_SWEEP_SEGMENT - 1)) / (ROW_SWEEP_SEGMENT * segments);
-    // A tile with c > depth candidates stops after about depth / c of the lights it scans.
-    uint64_t whole = 0, segmented = segments * steps(scanned) * 10;
-    for (uint32_t x = 0; x < n; ++x) {
-        const uint64_t c = cand[x];
-        whole += 5 * steps(c > depth ? uint64_t(scanned) * depth / c : scanned);
-        segmented += 5 * steps(c > depth ? perSegment * depth / c : perSegment);
+    const uint64_t perSegment = (row.ids + uint64_t(m) * (ROW_SWEEP_SEGMENT - 1)) / (ROW_SWEEP_SEGMENT * segments);
+    uint64_t whole = 5 * n * steps(scanned), segmented = segments * steps(scanned) * 10 + 5 * n * steps(perSegment);
+    if (row.saturates) {
+        // A tile with c > depth candidates stops after about depth / c of the lights it scans.
+        whole = 0;
+        segmented = segments * steps(scanned) * 10;
+        for (uint32_t x = 0; x < n; ++x) {
+            const uint64_t c = cand[x];
+            whole += 5 * steps(c > depth ? uint64_t(scanned) * depth / c : scanned);
+            segmented += 5 * steps(c > depth ? perSegment * depth / c : perSegment);
+        }
     }
-    const uint64_t other = saturates ? 10 * kept : 4 * ids;
+    const uint64_t other = row.saturates ? 10 * row.kept : 4 * row.ids;
     if (std::min(whole, segmented) < other) plan.segment = whole <= segmented ? n : ROW_SWEEP_SEGMENT;
     return plan;
 }
@@ -596,6 +601,7 @@ struct CpuBinner::Impl {
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint8_t> lineSaturates;      // per line: some tile has more candidates than depth
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
+    std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
     std::atomic<uint32_t> nextFill{0};
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
@@ -858,16 +864,18 @@ void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
     }
     uint32_t* cand = lineCand.data() + size_t(row) * n;
     uint32_t maxCand = 0;
-    uint64_t kept = 0;
+    uint64_t kept = 0, ids = 0;
     int32_t run = 0;
     for (uint32_t x = 0; x < n; ++x) {
         run += diff[x];
         cand[x] = uint32_t(run);
         maxCand = std::max(maxCand, cand[x]);
         kept += std::min(cand[x], depth);
+        ids += cand[x];
     }
     lineKept[row] = kept;
     lineSaturates[row] = maxCand > depth;
+    rowStats[row] = {ids, kept, maxCand > depth};
 }
 
 // Drop, pass 2 of a row: compact offsets from the row's start, counts and dropped counts from
@@ -882,7 +890,7 @@ void CpuBinner::Impl::fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, T
     uint32_t* count = out.count.data() + base;
     const RowEntry* rl = rowSpans.data();
     uint32_t* idx = out.indices.data();
-    if (const RowPlan plan = planRowSweep(n, e1 - e0, e1 - e0, lineCand.data() + base, depth); plan.segment) {
+    if (const RowPlan plan = planRowSweep(n, e1 - e0, e1 - e0, lineCand.data() + base, depth, rowStats[row]); plan.segment) {
         const uint32_t m = rowSweepInput(s, rl + e0, e1 - e0);
         sweepRowLists(s, false, m, int32_t(row), n, depth, plan, offset, count, idx);
         return;
@@ -1003,7 +1011,6 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
     growTo(s.bandDiff, size_t(nr + 1) * stride);
-    growTo(s.col, stride);
     int32_t* diff = s.bandDiff.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
     const int br0 = int(r0), br1 = int(r1) - 1;
@@ -1020,20 +1027,29 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         --rowDiff[y1 + 1];
     }
     for (uint32_t y = 0, run = 0; y < nr; ++y) rowLights[r0 + y] = run += uint32_t(rowDiff[y]);
+    // Prefix sums along each row (the serial part: one add per tile), then down the band
+    // (vectorizable, with the per-row statistics).
     uint32_t maxCand = 0;
     uint64_t kept = 0;
-    int32_t* col = s.col.data();
-    std::fill(col, col + stride, 0);
     uint32_t* cand = lineCand.data() + size_t(r0) * n;
     for (uint32_t y = 0; y < nr; ++y) {
+        int32_t* d = diff + size_t(y) * stride;
         int32_t run = 0;
+        for (uint32_t x = 0; x < n; ++x) d[x] = run += d[x];
+        const uint32_t* above = y ? cand + size_t(y - 1) * n : nullptr;
+        uint32_t* c = cand + size_t(y) * n;
+        uint32_t rowMax = 0;
+        uint64_t rowIds = 0, rowKept = 0;
         for (uint32_t x = 0; x < n; ++x) {
-            col[x] += diff[y * stride + x];
-            run += col[x];
-            cand[y * n + x] = uint32_t(run);
-            maxCand = std::max(maxCand, uint32_t(run));
-            kept += std::min(uint32_t(run), depth);
+            const uint32_t v = (above ? above[x] : 0u) + uint32_t(d[x]);
+            c[x] = v;
+            rowMax = std::max(rowMax, v);
+            rowIds += v;
+            rowKept += std::min(v, depth);
         }
+        rowStats[r0 + y] = {rowIds, rowKept, rowMax > depth};
+        maxCand = std::max(maxCand, rowMax);
+        kept += rowKept;
     }
     lineKept[band] = kept;
     lineSaturates[band] = maxCand > depth;
@@ -1071,7 +1087,7 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
         const int y = int(r0 + yy);
         const uint32_t* offset = out.offset.data() + size_t(r0 + yy) * n;
         uint32_t* count = out.count.data() + size_t(r0 + yy) * n;
-        const RowPlan plan = planRowSweep(n, rowLights[r0 + yy], ne, lineCand.data() + size_t(r0 + yy) * n, f.depth);
+        const RowPlan plan = planRowSweep(n, rowLights[r0 + yy], ne, lineCand.data() + size_t(r0 + yy) * n, f.depth, rowStats[r0 + yy]);
         if (plan.segment) {
             if (!input) bandSweepInput(s, br, ne);
             input = true;
@@ -1112,7 +1128,7 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
     uint32_t walked = 0;
     for (uint32_t y = 0; y < nr; ++y) {
         rowNext[y] = y;
-        const RowPlan plan = planRowSweep(n, rowLights[r0 + y], ne, lineCand.data() + size_t(r0 + y) * n, depth);
+        const RowPlan plan = planRowSweep(n, rowLights[r0 + y], ne, lineCand.data() + size_t(r0 + y) * n, depth, rowStats[r0 + y]);
         if (plan.segment) {
             if (!input) bandSweepInput(s, br, ne);
             input = true;
@@ -1156,6 +1172,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(bandStart, bandCount + 1);
     prepareLines(bandCount, f.grid.tileCount());
     growTo(rowLights, rows);
+    growTo(rowStats, rows);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
     nextFill.store(0, std::memory_order_relaxed);
@@ -1217,7 +1234,10 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     growTo(chunkVisible, threads);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     const bool drop = options.overflow == OverflowPolicy::Drop;
-    if (drop) prepareLines(rows, tiles);
+    if (drop) {
+        prepareLines(rows, tiles);
+        growTo(rowStats, rows);
+    }
     nextRow.store(0, std::memory_order_relaxed);
     nextFill.store(0, std::memory_order_relaxed);
 
