@@ -434,7 +434,7 @@ inline RowPlan planRowSweep(uint32_t n, uint32_t m, uint32_t scanned, const uint
 
 inline void reserveSweep(Scratch& s, uint32_t lights)
 {
-    const size_t n = size_t(lights) + ROW_SWEEP_LANES;
+    const size_t n = size_t(lights) + ROW_SWEEP_LANES;   // padding, or a whole step past the end
     for (auto* v : {&s.swX0, &s.swX1, &s.segX0, &s.segX1}) growTo(*v, n);
     growTo(s.swId, n);
     growTo(s.segId, n);
@@ -545,9 +545,12 @@ sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, Ro
             if constexpr (RowTest)
                 in &= _mm512_cmple_epi32_mask(_mm512_loadu_si512(y0 + c), vy) &
                       _mm512_cmpge_epi32_mask(_mm512_loadu_si512(y1 + c), vy);
-            _mm512_mask_compressstoreu_epi32(sid + ms, in, _mm512_loadu_si512(ids + c));
-            _mm512_mask_compressstoreu_epi32(sx0 + ms, in, a);
-            _mm512_mask_compressstoreu_epi32(sx1 + ms, in, b);
+            // Compressed in registers and stored whole (the memory form of the compress is
+            // microcoded and slow): the lanes past the segment's count are overwritten by the
+            // next step or by padSweep; the buffers have a step of slack.
+            _mm512_storeu_si512(sid + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(ids + c)));
+            _mm512_storeu_si512(sx0 + ms, _mm512_maskz_compress_epi32(in, a));
+            _mm512_storeu_si512(sx1 + ms, _mm512_maskz_compress_epi32(in, b));
             ms += uint32_t(__builtin_popcount(in));
         }
         padSweep(sid, sx0, sx1, ms);
