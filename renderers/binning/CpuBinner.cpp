@@ -599,6 +599,13 @@ struct CpuBinner::Impl {
     uint32_t bandRows = 1, bandCount = 1;
     std::vector<uint32_t> bandStart;         // per band: where its rects start in bandRects
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
+    std::vector<uint32_t> bandOrder;         // the order bands are handed out in (dearest first)
+    template <class Cost> void orderBands(Cost&& cost)
+    {
+        bandOrder.resize(bandCount);
+        for (uint32_t b = 0; b < bandCount; ++b) bandOrder[b] = b;
+        std::stable_sort(bandOrder.begin(), bandOrder.end(), [&](uint32_t a, uint32_t b) { return cost(a) > cost(b); });
+    }
     // Compact Drop lists, per "line" (a band of the plain-rects path, a row of the row path):
     std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countRow
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
@@ -1199,6 +1206,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
             }
             bandStart[bands] = pos;
             growTo(bandRects, pos);
+            orderBands([&](uint32_t b) { return uint64_t(bandStart[b + 1] - bandStart[b]); });
         }
         barrier();
         uint32_t* cur = rowCursor.data() + size_t(tid) * bands;
@@ -1207,11 +1215,16 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
                 bandRects[cur[b]++] = rects[e];
         barrier();
         Scratch& sc = scratch[tid];
-        for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;) countBand(b, sc, f);
+        // Bands handed out dearest first (by their rects, then by the ids they keep): with a
+        // handful of bands per thread, the order decides how evenly the threads finish.
+        for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;) countBand(bandOrder[b], sc, f);
         barrier();
-        if (tid == 0) packLines(bands, out);   // bands one after the other, tiles row-major inside
+        if (tid == 0) {
+            packLines(bands, out);   // bands one after the other, tiles row-major inside
+            orderBands([&](uint32_t b) { return lineKept[b] + (bandStart[b + 1] - bandStart[b]); });
+        }
         barrier();
-        for (uint32_t b; (b = nextFill.fetch_add(1, std::memory_order_relaxed)) < bandCount;) fillBand(b, sc, f, out);
+        for (uint32_t b; (b = nextFill.fetch_add(1, std::memory_order_relaxed)) < bandCount;) fillBand(bandOrder[b], sc, f, out);
     };
     if (threads > 1) pool->run(region);
     else region(0);
