@@ -14,6 +14,9 @@
 #      candidates at 100k / 1M; a 1M tiled-deferred screenshot; the CPU binning benchmark
 #   5: the short call of session 5: tiled-deferred at 1M (depth bounds minmax / off), tiled-gpu vs
 #      atomic at 100k with the rect counts and without, clustered at 1M
+#   6: session 6: 1M atrium lights at radii 0.1-0.3 m (clustered / tiled-gpu / tiled-deferred, depth
+#      bounds off / bitmask), tiled-gpu at 100k landscape lights by tile size, a 1M clustered
+#      screenshot, the CPU binning benchmark (the AVX-512 row sweep on the machine's cores)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -98,6 +101,17 @@ case "$STAGE" in
       --sweep-axis depth_bounds=off --sweep-axis lights=100000 --sweep-axis renderer=tiled-gpu
     sweep 25 clustered assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis depth_bounds=off \
       --sweep-axis lights=1000000 --sweep-axis renderer=clustered --sweep-axis light_radius=0.5
+    ;;
+  6)
+    sweep 90 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
+      --sweep-axis light_radius=0.1,0.2,0.3
+    sweep 30 landscape-100k assets/sweeps/gpu-tiling.json --sweep-axis scene=landscape --sweep-axis lights=100000 \
+      --sweep-axis renderer=tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16,32
+    timeout 30 $BIN --headless --scene atrium --camera bench --renderer clustered --lights 1000000 --light-radius 0.2 \
+      --frames 6 --screenshot "$OUT/clustered-1m-r0.2.png" --timings "$OUT/clustered-1m-r0.2.csv" 2>>"$OUT/stderr.txt"
+    echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
+    bench_binning 90
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
