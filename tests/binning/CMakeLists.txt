@@ -5,6 +5,11 @@ add_executable(binning_tests
   test_cluster_binner.cpp
 )
 target_link_libraries(binning_tests PRIVATE tilelab_binning GTest::gtest_main)
+# test_light_bounds.cpp runs SphereSoa.h's lanes against its scalar code: like CpuBinner.cpp it
+# needs them to round alike (no FMA contraction, as on targets with FMA).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(test_light_bounds.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+endif()
 gtest_discover_tests(binning_tests DISCOVERY_TIMEOUT 60)
 
 # light_bounds.h must also compile as GLSL 4.50. -G: OpenGL SPIR-V, the mode in which

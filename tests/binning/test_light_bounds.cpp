@@ -8,6 +8,7 @@
 #include "BinningTestUtil.h"
 #include "CpuBinner.h"
 #include "ScreenBounds.h"
+#include "SphereSoa.h"
 #include "light_bounds.h"
 
 using namespace tl::binning;
@@ -220,4 +221,78 @@ TEST(BinningNames, ParseAndPrint)
     EXPECT_EQ(joinNames(boundsMethodNames()), "sphere, aabb-corners, naive-corners");
     EXPECT_EQ(joinNames(overflowPolicyNames()), "drop, importance, unbounded");
     EXPECT_EQ(joinNames(cpuTilerVariantNames()), "thesis, fast");
+}
+
+// The fast binner's SIMD sphere bounds (SphereSoa.h, 4 lanes) against the scalar path lane by lane: the same status, the same view centre, and
+// for lights fully beyond the near plane the same tiles as clipping and converting the scalar
+// pixel rect (tl_clipRectToViewport + tl_pixelRectToTiles), bit for bit. Tile size 1 puts rect
+// edges on tile boundaries now and then (the ceil(q) - 1 correction of the vector conversion).
+TEST(SphereSoa, VectorLanesEqualScalar)
+{
+    using namespace tl::binning::detail;
+    for (uint32_t tileSize : {1u, 3u, 16u}) {
+        const TileGrid g = TileGrid::make(1000, 563, tileSize);
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            test::Scene s = test::randomScene(seed * 131 + tileSize, g, 4096);
+            const ViewSetup v = ViewSetup::make(s.view, s.proj, glm::vec2(float(g.width), float(g.height)));
+            const glm::vec4 r0 = gpu::tl_projRow(v.proj, 0), r1 = gpu::tl_projRow(v.proj, 1),
+                            r2 = gpu::tl_projRow(v.proj, 2), r3 = gpu::tl_projRow(v.proj, 3);
+            const glm::vec4 viewPlanes[6] = {r3 + r2, r3 - r2, r3 + r0, r3 - r0, r3 + r1, r3 - r1};
+            std::array<glm::vec4, 6> planes;
+            for (int i = 0; i < 6; ++i) {
+                const glm::vec4 w = viewPlanes[i] * v.view;
+                planes[i] = w / glm::length(glm::vec3(w));
+            }
+            SphereFrame f;
+            f.set(planes, v.view, v.proj, v.nearZ, v.viewport.x, v.viewport.y);
+            // With 1 px tiles, add lights (found by search) whose rect ends exactly on a pixel
+            // boundary inside the viewport: there ceil(q) - 1 != trunc(q).
+            if (tileSize == 1) {
+                std::mt19937 rng(seed);
+                std::uniform_real_distribution<float> u(0.0f, 1.0f);
+                size_t found = 0;
+                for (int n = 0; n < 4000000 && found < 64; ++n) {
+                    const glm::vec4 l = s.lights[size_t(n) % s.lights.size()] *
+                                        glm::vec4(1.0f + 0.01f * u(rng), 1.0f + 0.01f * u(rng), 1.0f, 1.0f);
+                    glm::vec3 cs;
+                    glm::vec4 rect;
+                    if (sphereScalar(f, l, cs, rect) != SphereSimple) continue;
+                    const bool onX = rect.z > 1.0f && rect.z < v.viewport.x && rect.z == std::floor(rect.z);
+                    const bool onY = rect.w > 1.0f && rect.w < v.viewport.y && rect.w == std::floor(rect.w);
+                    if (!onX && !onY) continue;
+                    s.lights.push_back(l);
+                    ++found;
+                }
+                EXPECT_GT(found, 8u);
+            }
+            auto check = [&](size_t i, uint8_t st, const float* c, const int32_t* t) {
+                glm::vec3 cs;
+                glm::vec4 rect;
+                const SphereStatus ref = sphereScalar(f, s.lights[i], cs, rect);
+                ASSERT_EQ(st, ref) << "light " << i;
+                if (ref == SphereCulled) return;
+                ASSERT_EQ(glm::vec3(c[0], c[1], c[2]), cs) << "light " << i;
+                if (ref != SphereSimple) return;
+                const glm::ivec4 tr = gpu::tl_pixelRectToTiles(gpu::tl_clipRectToViewport(rect, v.viewport), g.tileSize,
+                                                               g.tilesX, g.tilesY);
+                if (tr.x > tr.z) {
+                    ASSERT_GT(t[0], t[2]) << "light " << i << " should be off screen";
+                    return;
+                }
+                ASSERT_EQ(glm::ivec4(t[0], t[1], t[2], t[3]), tr) << "light " << i;
+            };
+            size_t simple = 0;
+            for (size_t i = 0; i + 4 <= s.lights.size(); i += 4) {
+                uint8_t st[4];
+                float c[4][3];
+                int32_t t[4][4];
+                sphereVec4(f, s.lights.data() + i, st, c, t, float(g.tileSize), int32_t(g.tilesX), int32_t(g.tilesY));
+                for (int k = 0; k < 4; ++k) {
+                    check(i + k, st[k], c[k], t[k]);
+                    simple += st[k] == SphereSimple;
+                }
+            }
+            EXPECT_GT(simple, s.lights.size() / 4);
+        }
+    }
 }
