@@ -30,6 +30,12 @@
 //           stopping once the band is full) -- so a saturated scene costs O(lights + stored
 //           refs), not O(light-tile pairs). The fast Drop lists are compact, the thesis loop's
 //           fixed (offset = tile * depth); read them through TileLists::offset / list().
+//           On CPUs with AVX-512 a row may instead be swept tile by tile (planRowSweep's cost
+//           model decides per row, from its candidate counts): 16 lights per step tested
+//           against the tile, the covering ids compressed in order into the tile's list, at
+//           most `depth` of them (the first, as Drop keeps); for a whole row, or per 16-tile
+//           segment after compressing out that segment's lights. Same lists either way
+//           (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn it off).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           pool of `threads` (the caller is thread 0), one parallel region per frame:
 //             A  lights split in equal chunks: cull + bounds, records stored compacted,
@@ -42,7 +48,8 @@
 //                Drop: every row counts its candidates first (difference array), then after a
 //                prefix sum over the rows fills its compact lists: straight in when no tile
 //                of the row is full, else skipping full tiles with a "next non-full tile"
-//                union-find, so saturated scenes cost O(lights) per row.
+//                union-find, so saturated scenes cost O(lights) per row (or the AVX-512 row
+//                sweep, as above).
 //             (Unbounded adds a prefix sum over tiles and a fill pass.)
 //
 // Importance of light L for tile T (Importance policy):
