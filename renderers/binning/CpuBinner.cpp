@@ -295,7 +295,7 @@ struct Scratch {
     // fillBand's gathered rects; fillBandSaturated: per band row, next non-full tile; rows with a
     // non-full tile; full tiles. cur: list cursors of a row (sweepBand, fillRowDrop).
     std::vector<int32_t> bandDiff;
-    std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band histograms
+    std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band difference arrays
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
     // nothing): a band's rects (sweepBand, fillBandSaturated) or a row's spans (fillRowDrop).
@@ -381,6 +381,7 @@ inline void appendSpan(uint32_t* __restrict idx, uint32_t* __restrict cur, uint3
 // walking, the whole-row sweep and the segmented sweep its cost model says is cheapest; the
 // lists are the same whichever runs.
 constexpr uint32_t ROW_SWEEP_LANES = 16, ROW_SWEEP_SEGMENT = 16;
+constexpr uint32_t ROW_SWEEP_CHUNK = 1024;   // segment gathers: input lights per round (whole steps)
 std::atomic<int> gRowSweep{-1};  // -1: not decided yet; 0: off; 1: on
 
 bool rowSweepEnabled()
@@ -418,13 +419,19 @@ inline RowPlan planRowSweep(uint32_t n, uint32_t m, uint32_t scanned, const uint
     const uint64_t perSegment = (row.ids + uint64_t(m) * (ROW_SWEEP_SEGMENT - 1)) / (ROW_SWEEP_SEGMENT * segments);
     uint64_t whole = 5 * n * steps(scanned), segmented = segments * steps(scanned) * 10 + 5 * n * steps(perSegment);
     if (row.saturates) {
-        // A tile with c > depth candidates stops after about depth / c of the lights it scans.
-        whole = 0;
-        segmented = segments * steps(scanned) * 10;
-        for (uint32_t x = 0; x < n; ++x) {
-            const uint64_t c = cand[x];
-            whole += 5 * steps(c > depth ? uint64_t(scanned) * depth / c : scanned);
-            segmented += 5 * steps(c > depth ? perSegment * depth / c : perSegment);
+        // A tile with c > depth candidates stops after about depth / c of the lights it scans;
+        // a segment gathers until its emptiest tile is full.
+        whole = segmented = 0;
+        for (uint32_t x0 = 0; x0 < n; x0 += ROW_SWEEP_SEGMENT) {
+            uint64_t least = UINT64_MAX;
+            for (uint32_t x = x0; x < std::min(n, x0 + ROW_SWEEP_SEGMENT); ++x) {
+                const uint64_t c = cand[x];
+                least = std::min(least, c);
+                whole += 5 * steps(c > depth ? uint64_t(scanned) * depth / c : scanned);
+                segmented += 5 * steps(c > depth ? perSegment * depth / c : perSegment);
+            }
+            const uint64_t gathered = least > depth ? std::min<uint64_t>(scanned, scanned * depth / least + ROW_SWEEP_CHUNK) : scanned;
+            segmented += steps(gathered) * 10;
         }
     }
     const uint64_t other = row.saturates ? 10 * row.kept : 4 * row.ids;
@@ -481,9 +488,10 @@ inline void bandSweepInput(Scratch& s, const TileRect* br, uint32_t ne)
 
 #if defined(TL_ROW_SWEEP_AVX512)
 // Tiles [x0, x1) of row y, each tested against lights [0, m) of (id, lo, hi) (and, RowTest, the
-// rows [ylo, yhi]; padded to whole steps), keeping at most `depth` ids per tile.
+// rows [ylo, yhi]; padded to whole steps), appending to the count[x] ids it has (lights of
+// earlier calls had lower ids), keeping at most `depth` per tile. Returns the tiles not full.
 template <bool RowTest>
-__attribute__((target("avx512f,popcnt"))) inline void
+__attribute__((target("avx512f,popcnt"))) inline uint32_t
 sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const int32_t* lo, const int32_t* hi,
                  const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth, const uint32_t* offset,
                  uint32_t* count, uint32_t* idx)
@@ -495,10 +503,12 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
      (RowTest ? __mmask16(_mm512_cmple_epi32_mask(_mm512_loadu_si512(ylo + (c)), vy) &                          \
                           _mm512_cmpge_epi32_mask(_mm512_loadu_si512(yhi + (c)), vy))                           \
               : __mmask16(0xffff)))
+    uint32_t open = 0;
     for (uint32_t x = x0; x < x1; ++x) {
+        uint32_t k = count[x], c = 0;
+        if (k >= depth) continue;
         const __m512i vx = _mm512_set1_epi32(int32_t(x));
         uint32_t* o = idx + offset[x];
-        uint32_t k = 0, c = 0;
         // Whole steps while a step cannot pass the depth (the running length is the only
         // loop-carried value), then steps clamped to the room left.
         for (; c < m && k + ROW_SWEEP_LANES <= depth; c += ROW_SWEEP_LANES) {
@@ -516,8 +526,10 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
             k += p;
         }
         count[x] = k;
+        open += k < depth;
     }
 #undef TL_COVERS
+    return open;
 }
 
 // Tiles 0..n-1 of row y from the sweep input's m lights (RowTest: a band's, else the row's), by
@@ -530,31 +542,39 @@ sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, Ro
     const uint32_t* ids = s.swId.data();
     const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data();
     const int32_t *y0 = RowTest ? s.swY0.data() : nullptr, *y1 = RowTest ? s.swY1.data() : nullptr;
-    if (plan.segment >= n)
-        return sweepTilesAvx512<RowTest>(0, n, y, ids, x0, x1, y0, y1, m, depth, offset, count, idx);
+    std::fill(count, count + n, 0u);
+    if (plan.segment >= n) {
+        sweepTilesAvx512<RowTest>(0, n, y, ids, x0, x1, y0, y1, m, depth, offset, count, idx);
+        return;
+    }
     uint32_t* sid = s.segId.data();   // the segment's lights
     int32_t *sx0 = s.segX0.data(), *sx1 = s.segX1.data();
     const __m512i vy = _mm512_set1_epi32(y);
     for (uint32_t seg = 0; seg < n; seg += plan.segment) {
         const uint32_t end = std::min(n, seg + plan.segment);
         const __m512i lo = _mm512_set1_epi32(int32_t(seg)), hi = _mm512_set1_epi32(int32_t(end - 1));
-        uint32_t ms = 0;
-        for (uint32_t c = 0; c < m; c += ROW_SWEEP_LANES) {
-            const __m512i a = _mm512_loadu_si512(x0 + c), b = _mm512_loadu_si512(x1 + c);
-            __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
-            if constexpr (RowTest)
-                in &= _mm512_cmple_epi32_mask(_mm512_loadu_si512(y0 + c), vy) &
-                      _mm512_cmpge_epi32_mask(_mm512_loadu_si512(y1 + c), vy);
-            // Compressed in registers and stored whole (the memory form of the compress is
-            // microcoded and slow): the lanes past the segment's count are overwritten by the
-            // next step or by padSweep; the buffers have a step of slack.
-            _mm512_storeu_si512(sid + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(ids + c)));
-            _mm512_storeu_si512(sx0 + ms, _mm512_maskz_compress_epi32(in, a));
-            _mm512_storeu_si512(sx1 + ms, _mm512_maskz_compress_epi32(in, b));
-            ms += uint32_t(__builtin_popcount(in));
+        // The input in chunks, in id order, until every tile of the segment is full: a
+        // saturated segment gathers only the lights its lists can still take.
+        for (uint32_t c0 = 0, open = end - seg; c0 < m && open; c0 += ROW_SWEEP_CHUNK) {
+            const uint32_t c1 = std::min(m, c0 + ROW_SWEEP_CHUNK);
+            uint32_t ms = 0;
+            for (uint32_t c = c0; c < c1; c += ROW_SWEEP_LANES) {
+                const __m512i a = _mm512_loadu_si512(x0 + c), b = _mm512_loadu_si512(x1 + c);
+                __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
+                if constexpr (RowTest)
+                    in &= _mm512_cmple_epi32_mask(_mm512_loadu_si512(y0 + c), vy) &
+                          _mm512_cmpge_epi32_mask(_mm512_loadu_si512(y1 + c), vy);
+                // Compressed in registers and stored whole (the memory form of the compress is
+                // microcoded and slow): the lanes past the segment's count are overwritten by the
+                // next step or by padSweep; the buffers have a step of slack.
+                _mm512_storeu_si512(sid + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(ids + c)));
+                _mm512_storeu_si512(sx0 + ms, _mm512_maskz_compress_epi32(in, a));
+                _mm512_storeu_si512(sx1 + ms, _mm512_maskz_compress_epi32(in, b));
+                ms += uint32_t(__builtin_popcount(in));
+            }
+            padSweep(sid, sx0, sx1, ms);
+            open = sweepTilesAvx512<false>(seg, end, y, sid, sx0, sx1, nullptr, nullptr, ms, depth, offset, count, idx);
         }
-        padSweep(sid, sx0, sx1, ms);
-        sweepTilesAvx512<false>(seg, end, y, sid, sx0, sx1, nullptr, nullptr, ms, depth, offset, count, idx);
     }
 }
 #endif
@@ -997,18 +1017,22 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     }
     chunkEnd[chunk] = uint32_t(slot);
     chunkVisible[chunk] = visible;
-    // Rects of this chunk per band (still in L1/L2), in four interleaved histograms: consecutive
-    // lights mostly hit the same band, and one counter would chain every increment through memory.
-    const uint32_t bands = bandCount;
+    // Rects of this chunk per band (still in L1/L2): +1 at a rect's first band and -1 past its
+    // last on a difference array (two updates per light, no loop over its bands), in four
+    // interleaved copies (consecutive lights mostly hit the same bands, and one array would
+    // chain every update through memory), then one prefix sum.
+    const uint32_t bands = bandCount, stride = bands + 1;
     std::vector<uint32_t>& hist = scratch[size_t(chunk)].bandHist;
-    growTo(hist, size_t(4) * bands);
-    std::fill(hist.begin(), hist.begin() + 4 * bands, 0u);
+    growTo(hist, size_t(4) * stride);
+    std::fill(hist.begin(), hist.begin() + 4 * stride, 0u);
     for (size_t e = i0; e < slot; ++e) {
-        uint32_t* h = hist.data() + (e & 3) * bands;
-        for (uint32_t b = uint32_t(dst[e].ty0) >> BAND_SHIFT, b1 = uint32_t(dst[e].ty1) >> BAND_SHIFT; b <= b1; ++b) ++h[b];
+        uint32_t* h = hist.data() + (e & 3) * stride;
+        ++h[uint32_t(dst[e].ty0) >> BAND_SHIFT];
+        --h[(uint32_t(dst[e].ty1) >> BAND_SHIFT) + 1];
     }
+    uint32_t run = 0;
     for (uint32_t b = 0; b < bands; ++b)
-        bandCounts[b] = hist[b] + hist[bands + b] + hist[2 * bands + b] + hist[3 * bands + b];
+        bandCounts[b] = run += hist[b] + hist[stride + b] + hist[2 * stride + b] + hist[3 * stride + b];
 }
 
 // Pass 1 of a band: candidates per tile, O(1) per light on a 2D difference grid, summed into
