@@ -33,7 +33,8 @@ std::string num(double v) {
 struct StatCol { const char* name; double FrameStats::*member; };
 const StatCol STAT_COLS[] = {
     {"cpu_tiling_ms", &FrameStats::cpuTilingMs},   {"upload_ms", &FrameStats::uploadMs},
-    {"gpu_tiling_ms", &FrameStats::gpuTilingMs},   {"depth_prepass_ms", &FrameStats::depthPrepassMs},
+    {"gpu_tiling_ms", &FrameStats::gpuTilingMs},   {"gpu_tiling_fine_ms", &FrameStats::gpuTilingFineMs},
+    {"depth_prepass_ms", &FrameStats::depthPrepassMs},
     {"shading_ms", &FrameStats::shadingMs},        {"gpu_frame_ms", &FrameStats::gpuFrameMs},
     {"cpu_frame_ms", &FrameStats::cpuFrameMs},     {"visible_lights", &FrameStats::visibleLights},
     {"max_tile_lights", &FrameStats::maxTileLights}, {"mean_tile_lights", &FrameStats::meanTileLights},

@@ -147,6 +147,7 @@ void Lab::collectTimers() {
     into(mTimers.frame, &FrameStats::gpuFrameMs);
     into(mTimers.depth, &FrameStats::depthPrepassMs);
     into(mTimers.tiling, &FrameStats::gpuTilingMs);
+    into(mTimers.tilingFine, &FrameStats::gpuTilingFineMs);
     into(mTimers.shading, &FrameStats::shadingMs);
 }
 

@@ -86,6 +86,7 @@ struct TimingCol { const char* name; double FrameStats::*member; };
 const TimingCol TIMING_COLS[] = {
     {"gpu_frame_ms", &FrameStats::gpuFrameMs},   {"depth_prepass_ms", &FrameStats::depthPrepassMs},
     {"shading_ms", &FrameStats::shadingMs},      {"gpu_tiling_ms", &FrameStats::gpuTilingMs},
+    {"gpu_tiling_fine_ms", &FrameStats::gpuTilingFineMs},
     {"cpu_tiling_ms", &FrameStats::cpuTilingMs}, {"upload_ms", &FrameStats::uploadMs},
     {"cpu_frame_ms", &FrameStats::cpuFrameMs},
 };

@@ -15,6 +15,8 @@ struct FrameStats {
     double cpuTilingMs = NA;      // CPU binning
     double uploadMs = NA;         // CPU time spent uploading tile lists
     double gpuTilingMs = NA;      // compute culling dispatch
+    double gpuTilingFineMs = NA;  //   of it, the per-tile list passes (tiled-gpu, tiled-deferred; the
+                                  //   rest: light records, rect counts, coarse level, depth bounds)
     double depthPrepassMs = NA;
     double shadingMs = NA;        // opaque + transparent shading
     double gpuFrameMs = NA;       // whole frame on the GPU (all passes)

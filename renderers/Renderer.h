@@ -24,6 +24,7 @@ namespace binning { struct TileLists; struct ClusterLists; }
 
 struct PassTimers {
     gl::GpuTimer frame, depth, tiling, shading;
+    gl::GpuTimer tilingFine;   // inside `tiling`: the per-tile list passes of the ordered GPU tiler
 };
 
 struct FrameContext {

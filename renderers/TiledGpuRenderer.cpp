@@ -323,6 +323,7 @@ void TiledGpuRenderer::cullOrdered(FrameContext& ctx) {
     if (mRectCounts) rectCounts();
     const uint32_t level = mTwoLevel ? TL_LEVEL_FINE : TL_LEVEL_ONE;
     if (mTwoLevel) buildCoarse();
+    ctx.timers.tilingFine.begin(ctx.frameIndex);
     {
         gl::DebugGroup g("opaque lists");
         cullOrderedSet(mOpaque, mDepthMode, level);
@@ -331,6 +332,7 @@ void TiledGpuRenderer::cullOrdered(FrameContext& ctx) {
         gl::DebugGroup g("transparent lists (max depth bound only)");
         cullOrderedSet(mTransparent, TL_DEPTHB_MAX_ONLY, level);
     }
+    ctx.timers.tilingFine.end();
 }
 
 void TiledGpuRenderer::cullAtomic(FrameContext& ctx, ListSet& set, uint32_t depthMode) {
