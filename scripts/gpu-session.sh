@@ -15,7 +15,8 @@
 #   5: the short call of session 5: tiled-deferred at 1M (depth bounds minmax / off), tiled-gpu vs
 #      atomic at 100k with the rect counts and without, clustered at 1M
 #   6: session 6: 1M atrium lights at radii 0.1-0.3 m (clustered / tiled-gpu / tiled-deferred, depth
-#      bounds off / bitmask), tiled-gpu at 100k landscape lights by tile size, a 1M clustered
+#      bounds off / bitmask), tiled-gpu at 100k landscape lights by tile size, the culling split
+#      (gpu_tiling_fine_ms) at 16k-1M lights, a 1M clustered
 #      screenshot, the CPU binning benchmark (the AVX-512 row sweep on the machine's cores)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
@@ -108,6 +109,8 @@ case "$STAGE" in
       --sweep-axis light_radius=0.1,0.2,0.3
     sweep 30 landscape-100k assets/sweeps/gpu-tiling.json --sweep-axis scene=landscape --sweep-axis lights=100000 \
       --sweep-axis renderer=tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16,32
+    sweep 40 split assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu --sweep-axis lights=16384,100000,1000000 \
+      --sweep-axis depth_bounds=off,bitmask
     timeout 30 $BIN --headless --scene atrium --camera bench --renderer clustered --lights 1000000 --light-radius 0.2 \
       --frames 6 --screenshot "$OUT/clustered-1m-r0.2.png" --timings "$OUT/clustered-1m-r0.2.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
