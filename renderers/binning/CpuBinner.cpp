@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cassert>
 #include <chrono>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 #include <thread>
@@ -470,12 +471,53 @@ inline uint32_t rowSweepInput(Scratch& s, const RowEntry* es, uint32_t ne)
     return m;
 }
 // A band's rects as the sweep input (rows tested per light).
+#if defined(TL_ROW_SWEEP_AVX512)
+static_assert(sizeof(TileRect) == 12 && offsetof(TileRect, tx0) == 4 && offsetof(TileRect, tx1) == 8);
+// Rects [0, e1) with e1 a multiple of 16, 16 per step: three loads of 48 dwords (id, tx0|ty0,
+// tx1|ty1 per rect), each field gathered by two two-source permutes, the 16-bit halves
+// sign-extended by shifts.
+__attribute__((target("avx512f"))) void bandSweepInputAvx512(Scratch& s, const TileRect* br, uint32_t e1)
+{
+    alignas(64) int32_t first[3][16], second[3][16];
+    for (int f = 0; f < 3; ++f)
+        for (int k = 0; k < 16; ++k) {
+            const int d = 3 * k + f;            // the dword lane k wants
+            first[f][k] = d & 31;               // from (dwords 0-15, 16-31)
+            second[f][k] = d < 32 ? k : 16 + (d - 32);   // keep it, or take it from dwords 32-47
+        }
+    __m512i i1[3], i2[3];
+    for (int f = 0; f < 3; ++f) {
+        i1[f] = _mm512_load_si512(first[f]);
+        i2[f] = _mm512_load_si512(second[f]);
+    }
+    const int32_t* src = reinterpret_cast<const int32_t*>(br);
+    for (uint32_t e = 0; e < e1; e += 16) {
+        const __m512i a = _mm512_loadu_si512(src + 3 * e), b = _mm512_loadu_si512(src + 3 * e + 16),
+                      c = _mm512_loadu_si512(src + 3 * e + 32);
+        __m512i v[3];
+        for (int f = 0; f < 3; ++f) v[f] = _mm512_permutex2var_epi32(_mm512_permutex2var_epi32(a, i1[f], b), i2[f], c);
+        // (the maskz forms: the plain shift intrinsics trip GCC 12's -Wmaybe-uninitialized)
+        const __mmask16 all = 0xffff;
+        _mm512_storeu_si512(s.swId.data() + e, v[0]);
+        _mm512_storeu_si512(s.swX0.data() + e, _mm512_maskz_srai_epi32(all, _mm512_maskz_slli_epi32(all, v[1], 16), 16));
+        _mm512_storeu_si512(s.swY0.data() + e, _mm512_maskz_srai_epi32(all, v[1], 16));
+        _mm512_storeu_si512(s.swX1.data() + e, _mm512_maskz_srai_epi32(all, _mm512_maskz_slli_epi32(all, v[2], 16), 16));
+        _mm512_storeu_si512(s.swY1.data() + e, _mm512_maskz_srai_epi32(all, v[2], 16));
+    }
+}
+#endif
+
 inline void bandSweepInput(Scratch& s, const TileRect* br, uint32_t ne)
 {
     reserveSweep(s, ne);
     growTo(s.swY0, size_t(ne) + ROW_SWEEP_LANES);
     growTo(s.swY1, size_t(ne) + ROW_SWEEP_LANES);
-    for (uint32_t e = 0; e < ne; ++e) {
+    uint32_t e = 0;
+#if defined(TL_ROW_SWEEP_AVX512)
+    e = ne & ~(ROW_SWEEP_LANES - 1);   // only used where the row sweep is (rowSweepEnabled)
+    bandSweepInputAvx512(s, br, e);
+#endif
+    for (; e < ne; ++e) {
         s.swId[e] = br[e].id;
         s.swX0[e] = br[e].tx0;
         s.swX1[e] = br[e].tx1;
