@@ -999,11 +999,13 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 // Fast, Drop policy on plain rects (refineRows off, or not the sphere method):
 //   A  lights in `threads` equal chunks: cull + bounds (sphere: 4 lights per SIMD op, closed
 //      form, SphereSoa.h), tile rects stored compacted from the chunk's first light; per-chunk
-//      count of rects per band of BAND_ROWS tile rows  | barrier, prefix sums | band lists
-//      (chunk order + ascending slots = ascending id)  | barrier
-//   B  bands handed out dynamically; a band owns its tiles. Per light: O(1) on a 2D difference
-//      grid (candidates = stored + dropped, so dropped stays exact per tile), then only the rows
-//      of the band that still have a non-full tile, in each only its non-full tiles (linear walk,
+//      count of rects per band of BAND_ROWS tile rows  | barrier, prefix sums | band lists:
+//      copies of the rects (chunk order + ascending slots = ascending id)  | barrier
+//   B  bands handed out dynamically (dearest first); a band owns its tiles. Count pass: per
+//      light O(1) on a 2D difference grid (candidates = stored + dropped, so dropped stays exact
+//      per tile) | barrier, prefix sum over the bands | fill pass, per row as planRowSweep
+//      chooses: appends, the AVX-512 row sweep, or (saturated rows) only the rows of the band
+//      that still have a non-full tile, in each only its non-full tiles (linear walk,
 //      union-find "next non-full" over full runs): saturated tiles and rows cost nothing.
 void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
                                  int chunk, uint32_t* bandCounts)
