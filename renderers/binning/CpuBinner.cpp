@@ -292,15 +292,15 @@ struct Scratch {
     std::vector<uint32_t> cnt, off, cur;
     std::vector<RowSpan> spans;
     std::vector<Candidate> cand;
-    // Drop on plain rects (binFastRects): countBand's 2D difference grid and column sums;
-    // fillBand's gathered rects; fillBandSaturated: per band row, next non-full tile; rows with a
-    // non-full tile; full tiles. cur: list cursors of a row (sweepBand, fillRowDrop).
+    // Drop on plain rects (binFastRects): countBand's 2D difference grid; fillBandSaturated: per
+    // band row, next non-full tile; rows with a non-full tile; full tiles. cur: list cursors of a
+    // row (sweepBand, fillRowDrop).
     std::vector<int32_t> bandDiff;
     std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band difference arrays
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
-    // nothing): a band's rects (sweepBand, fillBandSaturated) or a row's spans (fillRowDrop).
-    // (the band's rects as arrays, or the row's spans; then the lights a segment gathered)
+    // nothing): a band's rects (sweepBand, fillBandSaturated) or a row's spans (fillRowDrop);
+    // seg*: the lights one segment gathered from it.
     std::vector<uint32_t> swId, segId;
     std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
@@ -470,7 +470,6 @@ inline uint32_t rowSweepInput(Scratch& s, const RowEntry* es, uint32_t ne)
     padSweep(s.swId.data(), s.swX0.data(), s.swX1.data(), m);
     return m;
 }
-// A band's rects as the sweep input (rows tested per light).
 #if defined(TL_ROW_SWEEP_AVX512)
 static_assert(sizeof(TileRect) == 12 && offsetof(TileRect, tx0) == 4 && offsetof(TileRect, tx1) == 8);
 // Rects [0, e1) with e1 a multiple of 16, 16 per step: three loads of 48 dwords (id, tx0|ty0,
@@ -507,6 +506,7 @@ __attribute__((target("avx512f"))) void bandSweepInputAvx512(Scratch& s, const T
 }
 #endif
 
+// A band's rects as the sweep input (rows tested per light).
 inline void bandSweepInput(Scratch& s, const TileRect* br, uint32_t ne)
 {
     reserveSweep(s, ne);
@@ -671,7 +671,6 @@ struct CpuBinner::Impl {
     // Compact Drop lists, per "line" (a band of the plain-rects path, a row of the row path):
     std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countRow
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
-    std::vector<uint8_t> lineSaturates;      // per line: some tile has more candidates than depth
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
     std::atomic<uint32_t> nextFill{0};
@@ -887,7 +886,6 @@ void CpuBinner::Impl::prepareLines(uint32_t lines, uint32_t tiles)
     growTo(lineCand, tiles);
     growTo(lineKept, lines);
     growTo(lineOffset, lines);
-    growTo(lineSaturates, lines);
 }
 
 // Between the two passes (one thread): each line's lists start where the previous line's end;
@@ -946,7 +944,6 @@ void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
         ids += cand[x];
     }
     lineKept[row] = kept;
-    lineSaturates[row] = maxCand > depth;
     rowStats[row] = {ids, kept, maxCand > depth};
 }
 
@@ -967,7 +964,7 @@ void CpuBinner::Impl::fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, T
         sweepRowLists(s, false, m, int32_t(row), n, depth, plan, offset, count, idx);
         return;
     }
-    if (!lineSaturates[row]) {
+    if (!rowStats[row].saturates) {
         growTo(s.cur, n);
         uint32_t* cur = s.cur.data();
         std::copy(offset, offset + n, cur);
@@ -1107,7 +1104,6 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     for (uint32_t y = 0, run = 0; y < nr; ++y) rowLights[r0 + y] = run += uint32_t(rowDiff[y]);
     // Prefix sums along each row (the serial part: one add per tile), then down the band
     // (vectorizable, with the per-row statistics).
-    uint32_t maxCand = 0;
     uint64_t kept = 0;
     uint32_t* cand = lineCand.data() + size_t(r0) * n;
     for (uint32_t y = 0; y < nr; ++y) {
@@ -1126,11 +1122,9 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
             rowKept += std::min(v, depth);
         }
         rowStats[r0 + y] = {rowIds, rowKept, rowMax > depth};
-        maxCand = std::max(maxCand, rowMax);
         kept += rowKept;
     }
     lineKept[band] = kept;
-    lineSaturates[band] = maxCand > depth;
 }
 
 // Pass 2 of a band, once every band's total is known (packLines):
@@ -1142,7 +1136,9 @@ void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, Til
     const uint32_t n = g.tilesX, depth = f.depth;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     compactHeaders(band, size_t(r0) * n, nr * n, depth, out);
-    if (!lineSaturates[band]) sweepBand(band, s, f, out);
+    bool saturates = false;
+    for (uint32_t y = r0; y < r1; ++y) saturates |= rowStats[y].saturates;
+    if (!saturates) sweepBand(band, s, f, out);
     else fillBandSaturated(band, s, f, out);
 }
 
