@@ -302,7 +302,7 @@ struct Scratch {
     // nothing): a band's rects (sweepBand, fillBandSaturated) or a row's spans (fillRowDrop);
     // seg*: the lights one segment gathered from it.
     std::vector<uint32_t> swId, segId;
-    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1;
+    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -532,11 +532,13 @@ inline void bandSweepInput(Scratch& s, const TileRect* br, uint32_t ne)
 // Tiles [x0, x1) of row y, each tested against lights [0, m) of (id, lo, hi) (and, RowTest, the
 // rows [ylo, yhi]; padded to whole steps), appending to the count[x] ids it has (lights of
 // earlier calls had lower ids), keeping at most `depth` per tile. Returns the tiles not full.
-template <bool RowTest>
+// Running (a direct band, see countBand: every tile starts empty and gets all its lights in this
+// one call): tile x's list starts where tile x-1's ended, at `pos`, and offset[x] is written.
+template <bool RowTest, bool Running>
 __attribute__((target("avx512f,popcnt"))) inline uint32_t
 sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const int32_t* lo, const int32_t* hi,
-                 const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth, const uint32_t* offset,
-                 uint32_t* count, uint32_t* idx)
+                 const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth, uint32_t* offset,
+                 uint32_t* count, uint32_t* idx, uint32_t& pos)
 {
     const __m512i vy = _mm512_set1_epi32(y);
 #define TL_COVERS(c, vx)                                                                                       \
@@ -550,6 +552,7 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
         uint32_t k = count[x], c = 0;
         if (k >= depth) continue;
         const __m512i vx = _mm512_set1_epi32(int32_t(x));
+        if constexpr (Running) offset[x] = pos;
         uint32_t* o = idx + offset[x];
         // Whole steps while a step cannot pass the depth (the running length is the only
         // loop-carried value), then steps clamped to the room left.
@@ -568,6 +571,7 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
             k += p;
         }
         count[x] = k;
+        if constexpr (Running) pos += k;
         open += k < depth;
     }
 #undef TL_COVERS
@@ -578,15 +582,16 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
 // `plan`.
 template <bool RowTest>
 __attribute__((target("avx512f,popcnt"))) void
-sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan, const uint32_t* offset,
+sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan, uint32_t* offset,
                uint32_t* count, uint32_t* idx)
 {
+    uint32_t pos = 0;   // (not Running)
     const uint32_t* ids = s.swId.data();
     const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data();
     const int32_t *y0 = RowTest ? s.swY0.data() : nullptr, *y1 = RowTest ? s.swY1.data() : nullptr;
     std::fill(count, count + n, 0u);
     if (plan.segment >= n) {
-        sweepTilesAvx512<RowTest>(0, n, y, ids, x0, x1, y0, y1, m, depth, offset, count, idx);
+        sweepTilesAvx512<RowTest, false>(0, n, y, ids, x0, x1, y0, y1, m, depth, offset, count, idx, pos);
         return;
     }
     uint32_t* sid = s.segId.data();   // the segment's lights
@@ -615,7 +620,8 @@ sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, Ro
                 ms += uint32_t(__builtin_popcount(in));
             }
             padSweep(sid, sx0, sx1, ms);
-            open = sweepTilesAvx512<false>(seg, end, y, sid, sx0, sx1, nullptr, nullptr, ms, depth, offset, count, idx);
+            open = sweepTilesAvx512<false, false>(seg, end, y, sid, sx0, sx1, nullptr, nullptr, ms, depth, offset, count,
+                                                  idx, pos);
         }
     }
 }
@@ -627,13 +633,61 @@ inline void sweepRowLists(Scratch& s, bool bandInput, uint32_t m, int32_t y, uin
                           const uint32_t* offset, uint32_t* count, uint32_t* idx)
 {
 #if defined(TL_ROW_SWEEP_AVX512)
-    if (bandInput) sweepRowAvx512<true>(s, m, y, n, depth, plan, offset, count, idx);
-    else sweepRowAvx512<false>(s, m, y, n, depth, plan, offset, count, idx);
+    uint32_t* off = const_cast<uint32_t*>(offset);   // only read (not Running)
+    if (bandInput) sweepRowAvx512<true>(s, m, y, n, depth, plan, off, count, idx);
+    else sweepRowAvx512<false>(s, m, y, n, depth, plan, off, count, idx);
 #else
     (void)s, (void)bandInput, (void)m, (void)y, (void)n, (void)depth, (void)plan, (void)offset, (void)count, (void)idx;
     assert(false && "planRowSweep never chooses the sweep without it");
 #endif
 }
+
+#if defined(TL_ROW_SWEEP_AVX512)
+// A direct band (see countBand) of rows r0..r0+nr-1 from its rects (the sweep input, m of them):
+// segment by segment (`segment` tiles; n = the whole row), the rects overlapping the segment
+// compressed out once for all the band's rows, then every row's tiles of the segment swept
+// against them (rows tested too), each tile's list laid right after the previous one's from
+// `pos`. The lists thus lie segment by segment, row by row, tile by tile inside the band's range
+// (any order is valid: they are read through offset / count). Returns where the last list ends.
+__attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch& s, uint32_t m, uint32_t r0, uint32_t nr,
+                                                                      uint32_t n, uint32_t depth, uint32_t segment,
+                                                                      uint32_t* offset, uint32_t* count, uint32_t* idx,
+                                                                      uint32_t pos)
+{
+    const uint32_t* ids = s.swId.data();
+    const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data(), *y0 = s.swY0.data(), *y1 = s.swY1.data();
+    uint32_t* sid = s.segId.data();
+    int32_t *sx0 = s.segX0.data(), *sx1 = s.segX1.data(), *sy0 = s.segY0.data(), *sy1 = s.segY1.data();
+    for (uint32_t seg = 0; seg < n; seg += segment) {
+        const uint32_t end = std::min(n, seg + segment);
+        uint32_t ms = m;
+        const uint32_t* gi = ids;
+        const int32_t *gx0 = x0, *gx1 = x1, *gy0 = y0, *gy1 = y1;
+        if (end - seg < n) {
+            const __m512i lo = _mm512_set1_epi32(int32_t(seg)), hi = _mm512_set1_epi32(int32_t(end - 1));
+            ms = 0;
+            for (uint32_t c = 0; c < m; c += ROW_SWEEP_LANES) {   // (see sweepRowAvx512's gather)
+                const __m512i a = _mm512_loadu_si512(x0 + c), b = _mm512_loadu_si512(x1 + c);
+                const __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
+                _mm512_storeu_si512(sid + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(ids + c)));
+                _mm512_storeu_si512(sx0 + ms, _mm512_maskz_compress_epi32(in, a));
+                _mm512_storeu_si512(sx1 + ms, _mm512_maskz_compress_epi32(in, b));
+                _mm512_storeu_si512(sy0 + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(y0 + c)));
+                _mm512_storeu_si512(sy1 + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(y1 + c)));
+                ms += uint32_t(__builtin_popcount(in));
+            }
+            padSweep(sid, sx0, sx1, ms);
+            gi = sid, gx0 = sx0, gx1 = sx1, gy0 = sy0, gy1 = sy1;
+        }
+        for (uint32_t y = 0; y < nr; ++y) {
+            std::fill(count + size_t(y) * n + seg, count + size_t(y) * n + end, 0u);
+            sweepTilesAvx512<true, true>(seg, end, int32_t(r0 + y), gi, gx0, gx1, gy0, gy1, ms, depth,
+                                         offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
+        }
+    }
+    return pos;
+}
+#endif
 
 }  // namespace
 
@@ -662,6 +716,8 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> bandStart;         // per band: where its rects start in bandRects
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
     std::vector<uint32_t> bandOrder;         // the order bands are handed out in (dearest first)
+    std::vector<uint8_t> bandDirect;         // per band: no row has more than depth lights (countBand)
+    std::vector<uint64_t> bandWidths;        // direct bands: the sum of their rects' widths in tiles
     template <class Cost> void orderBands(Cost&& cost)
     {
         bandOrder.resize(bandCount);
@@ -721,6 +777,7 @@ struct CpuBinner::Impl {
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
+    void fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void countRow(uint32_t row, Scratch& s, const FrameCtx& f);
     void fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1085,10 +1142,47 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     const uint32_t n = g.tilesX, depth = f.depth, stride = n + 1;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
+    const int br0 = int(r0), br1 = int(r1) - 1;
+    // Direct band (with the vector sweep): no row is covered by more than `depth` lights, so no
+    // tile can saturate; the sweep then writes offsets as it goes (fillBandDirect) and the
+    // per-tile counts are not needed: per row only its lights and ids (the rects' widths), and
+    // the band's kept total is their sum. A band of more than BAND_ROWS * depth rects has a row
+    // of more than depth (every rect covers one of its rows at least), so it is not tried.
+    bandDirect[band] = 0;
+    if (rowSweepEnabled() && e1 - e0 <= uint64_t(nr) * depth) {
+        int32_t lightsDiff[BAND_ROWS + 1] = {};
+        int64_t idsDiff[BAND_ROWS + 1] = {};
+        uint64_t widths = 0;
+        for (uint32_t e = e0; e < e1; ++e) {
+            const TileRect& l = bandRects[e];
+            const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
+            const int64_t w = int64_t(l.tx1) - l.tx0 + 1;
+            ++lightsDiff[y0];
+            --lightsDiff[y1 + 1];
+            idsDiff[y0] += w;
+            idsDiff[y1 + 1] -= w;
+            widths += uint64_t(w);
+        }
+        uint32_t most = 0;
+        for (uint32_t y = 0, run = 0; y < nr; ++y) most = std::max(most, run += uint32_t(lightsDiff[y]));
+        if (most <= depth) {
+            uint64_t kept = 0;
+            int64_t ids = 0;
+            for (uint32_t y = 0, run = 0; y < nr; ++y) {
+                rowLights[r0 + y] = run += uint32_t(lightsDiff[y]);
+                ids += idsDiff[y];
+                rowStats[r0 + y] = {uint64_t(ids), uint64_t(ids), false};
+                kept += uint64_t(ids);
+            }
+            lineKept[band] = kept;
+            bandWidths[band] = widths;
+            bandDirect[band] = 1;
+            return;
+        }
+    }
     growTo(s.bandDiff, size_t(nr + 1) * stride);
     int32_t* diff = s.bandDiff.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
-    const int br0 = int(r0), br1 = int(r1) - 1;
     int32_t rowDiff[BAND_ROWS + 1] = {};   // lights per row of the band
     for (uint32_t e = e0; e < e1; ++e) {
         const TileRect& l = bandRects[e];
@@ -1135,6 +1229,10 @@ void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, Til
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX, depth = f.depth;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    if (bandDirect[band]) {
+        fillBandDirect(band, s, f, out);
+        return;
+    }
     compactHeaders(band, size_t(r0) * n, nr * n, depth, out);
     bool saturates = false;
     for (uint32_t y = r0; y < r1; ++y) saturates |= rowStats[y].saturates;
@@ -1175,6 +1273,49 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
         }
         for (uint32_t x = 0; x < n; ++x) count[x] = cur[x] - offset[x];
     }
+}
+
+// A direct band (countBand): no tile can saturate, so every row is swept and its tiles' lists
+// laid out one after the other as the sweep fills them (the layout compactHeaders would give).
+void CpuBinner::Impl::fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+{
+    const TileGrid& g = f.grid;
+    const uint32_t n = g.tilesX;
+    const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    const uint32_t ne = bandStart[band + 1] - bandStart[band];
+    uint32_t* offset = out.offset.data() + size_t(r0) * n;
+    uint32_t* count = out.count.data() + size_t(r0) * n;
+    std::fill(out.dropped.data() + size_t(r0) * n, out.dropped.data() + size_t(r1) * n, 0u);
+    uint32_t pos = uint32_t(lineOffset[band]);
+    if (ne == 0) {
+        std::fill(offset, offset + size_t(nr) * n, pos);
+        std::fill(count, count + size_t(nr) * n, 0u);
+        return;
+    }
+    bandSweepInput(s, bandRects.data() + bandStart[band], ne);
+    growTo(s.segY0, size_t(ne) + ROW_SWEEP_LANES);
+    growTo(s.segY1, size_t(ne) + ROW_SWEEP_LANES);
+    // Whole rows, or segments of 4 to 64 tiles, by planRowSweep's step costs (a gather step, five
+    // compressed stores, counted 12): every tile tests all the band's rects, or each segment
+    // gathers its rects once and its tiles test only those. A rect of w tiles overlaps about
+    // (w + S - 1) / S segments of S tiles.
+    auto steps = [](uint64_t lights) { return (lights + ROW_SWEEP_LANES - 1) / ROW_SWEEP_LANES; };
+    const uint64_t tiles = uint64_t(nr) * n;
+    uint32_t segment = n;
+    uint64_t best = 5 * tiles * steps(ne);
+    for (uint32_t w = 4; w <= 64 && w < n; w *= 2) {
+        const uint64_t segments = (n + w - 1) / w;
+        const uint64_t perSegment = (bandWidths[band] + uint64_t(ne) * (w - 1)) / (w * segments);
+        const uint64_t cost = 12 * segments * steps(ne) + 5 * tiles * steps(perSegment);
+        if (cost < best) best = cost, segment = w;
+    }
+#if defined(TL_ROW_SWEEP_AVX512)
+    pos = sweepBandDirectAvx512(s, ne, r0, nr, n, f.depth, segment, offset, count, out.indices.data(), pos);
+#else
+    assert(false && "direct bands need the vector sweep");
+#endif
+    assert(pos == lineOffset[band] + lineKept[band]);
+    (void)pos;
 }
 
 // Some tile of the band saturates: lights in ascending id, each written into the tiles of its
@@ -1247,6 +1388,8 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     prepareLines(bandCount, f.grid.tileCount());
     growTo(rowLights, rows);
     growTo(rowStats, rows);
+    growTo(bandDirect, bandCount);
+    growTo(bandWidths, bandCount);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     nextRow.store(0, std::memory_order_relaxed);
     nextFill.store(0, std::memory_order_relaxed);

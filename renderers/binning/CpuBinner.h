@@ -34,8 +34,11 @@
 //           model decides per row, from its candidate counts): 16 lights per step tested
 //           against the tile, the covering ids compressed in order into the tile's list, at
 //           most `depth` of them (the first, as Drop keeps); for a whole row, or per 16-tile
-//           segment after compressing out that segment's lights. Same lists either way
-//           (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn it off).
+//           segment after compressing out that segment's lights. A band none of whose rows
+//           has more than `depth` lights ("direct": no tile can saturate) skips the per-tile
+//           counts: its kept total is the sum of its rects' areas, and the sweep lays its tiles'
+//           lists one after the other (segment by segment), writing offsets as it goes.
+//           Same lists either way (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn it off).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           pool of `threads` (the caller is thread 0), one parallel region per frame:
 //             A  lights split in equal chunks: cull + bounds, records stored compacted,

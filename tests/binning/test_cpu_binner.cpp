@@ -199,18 +199,21 @@ TEST(CpuBinnerPolicies, TileDepthOneKeepsLowestId)
 }
 
 // Both layouts: fixed (offset = tile * depth: the thesis loop) and compact (the fast variant's
-// Drop paths, rows and plain rects: lists tile after tile). Either way each tile's range lies inside
-// the buffer, ranges do not overlap, and no slot outside them is written.
+// Drop paths, rows and plain rects: lists tile after tile, or, in a plain-rects band no tile of
+// which can saturate, segment by segment). Either way each tile's range lies inside the buffer,
+// ranges do not overlap, and no slot outside them is written. Depth 6 saturates most bands,
+// depth 200 none (with the AVX-512 sweep: the direct bands).
 TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
 {
     const TileGrid g = TileGrid::make(1000, 563, 16);
     const Scene s = test::randomScene(21, g, 400);
-    const uint32_t depth = 6, GUARD = 0xDEADBEEFu;
-    struct Case { CpuTilerVariant v; bool refine; bool compact; };
-    const Case cases[] = {{CpuTilerVariant::Thesis, true, false}, {CpuTilerVariant::Fast, true, true},
-                          {CpuTilerVariant::Fast, false, true}};
+    const uint32_t GUARD = 0xDEADBEEFu;
+    struct Case { CpuTilerVariant v; bool refine; bool compact; uint32_t depth; };
+    const Case cases[] = {{CpuTilerVariant::Thesis, true, false, 6}, {CpuTilerVariant::Fast, true, true, 6},
+                          {CpuTilerVariant::Fast, false, true, 6}, {CpuTilerVariant::Fast, false, true, 200}};
     for (const Case& c : cases) {
-        const std::string what = std::string(toString(c.v)) + (c.refine ? " rows" : " rects");
+        const uint32_t depth = c.depth;
+        const std::string what = std::string(toString(c.v)) + (c.refine ? " rows" : " rects") + " depth " + std::to_string(depth);
         const TileLists all = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Unbounded, c.v, 128, c.refine));
         CpuBinner b;
         b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, c.v, depth, c.refine));
@@ -248,7 +251,11 @@ TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
                 ASSERT_EQ(l.indices[i], GUARD) << what << ": slot " << i << " outside every list written";
             }
         }
-        EXPECT_GT(overflowed, 10u);
+        if (depth == 6) {
+            EXPECT_GT(overflowed, 10u);
+        } else {
+            EXPECT_EQ(overflowed, 0u);
+        }
         EXPECT_EQ(l.overflowedTiles(), overflowed);
         EXPECT_GE(l.saturatedTiles(), overflowed);
         EXPECT_EQ(l.droppedRefs() + l.totalRefs(), all.totalRefs());
