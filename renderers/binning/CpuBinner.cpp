@@ -295,14 +295,15 @@ struct Scratch {
     // Drop on plain rects (binFastRects): countBand's 2D difference grid; fillBandSaturated: per
     // band row, next non-full tile; rows with a non-full tile; full tiles. cur: list cursors of a
     // row (sweepBand, fillRowDrop).
-    std::vector<int32_t> bandDiff;
+    std::vector<int32_t> bandDiff, coarseDiff;   // coarseDiff: countBand's per-segment check
     std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band difference arrays
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
-    // nothing): a band's rects (sweepBand, fillBandSaturated) or a row's spans (fillRowDrop);
-    // seg*: the lights one segment gathered from it.
-    std::vector<uint32_t> swId, segId;
-    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1;
+    // nothing): a band's rects (sweepBand, fillBandSaturated, fillBandDirect) or a row's spans
+    // (fillRowDrop); seg*: the lights one segment gathered from it (segY*: a direct band's);
+    // dir*: of those, a direct band's lights covering one of its rows.
+    std::vector<uint32_t> swId, segId, dirId;
+    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1, dirX0, dirX1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -645,8 +646,8 @@ inline void sweepRowLists(Scratch& s, bool bandInput, uint32_t m, int32_t y, uin
 #if defined(TL_ROW_SWEEP_AVX512)
 // A direct band (see countBand) of rows r0..r0+nr-1 from its rects (the sweep input, m of them):
 // segment by segment (`segment` tiles; n = the whole row), the rects overlapping the segment
-// compressed out once for all the band's rows, then every row's tiles of the segment swept
-// against them (rows tested too), each tile's list laid right after the previous one's from
+// compressed out once for all the band's rows, then per row those covering it, and the row's
+// tiles of the segment swept against them, each tile's list laid right after the previous one's from
 // `pos`. The lists thus lie segment by segment, row by row, tile by tile inside the band's range
 // (any order is valid: they are read through offset / count). Returns where the last list ends.
 __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch& s, uint32_t m, uint32_t r0, uint32_t nr,
@@ -658,6 +659,8 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
     const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data(), *y0 = s.swY0.data(), *y1 = s.swY1.data();
     uint32_t* sid = s.segId.data();
     int32_t *sx0 = s.segX0.data(), *sx1 = s.segX1.data(), *sy0 = s.segY0.data(), *sy1 = s.segY1.data();
+    uint32_t* rid = s.dirId.data();
+    int32_t *rx0 = s.dirX0.data(), *rx1 = s.dirX1.data();
     for (uint32_t seg = 0; seg < n; seg += segment) {
         const uint32_t end = std::min(n, seg + segment);
         uint32_t ms = m;
@@ -679,10 +682,23 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
             padSweep(sid, sx0, sx1, ms);
             gi = sid, gx0 = sx0, gx1 = sx1, gy0 = sy0, gy1 = sy1;
         }
+        // Per row, the segment's lights covering the row compressed out again (a few steps), so
+        // that its tiles test neither other rows' lights nor rows.
         for (uint32_t y = 0; y < nr; ++y) {
+            const __m512i vy = _mm512_set1_epi32(int32_t(r0 + y));
+            uint32_t mr = 0;
+            for (uint32_t c = 0; c < ms; c += ROW_SWEEP_LANES) {
+                const __mmask16 in = _mm512_cmple_epi32_mask(_mm512_loadu_si512(gy0 + c), vy) &
+                                     _mm512_cmpge_epi32_mask(_mm512_loadu_si512(gy1 + c), vy);
+                _mm512_storeu_si512(rid + mr, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(gi + c)));
+                _mm512_storeu_si512(rx0 + mr, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(gx0 + c)));
+                _mm512_storeu_si512(rx1 + mr, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(gx1 + c)));
+                mr += uint32_t(__builtin_popcount(in));
+            }
+            padSweep(rid, rx0, rx1, mr);
             std::fill(count + size_t(y) * n + seg, count + size_t(y) * n + end, 0u);
-            sweepTilesAvx512<true, true>(seg, end, int32_t(r0 + y), gi, gx0, gx1, gy0, gy1, ms, depth,
-                                         offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
+            sweepTilesAvx512<false, true>(seg, end, int32_t(r0 + y), rid, rx0, rx1, nullptr, nullptr, mr, depth,
+                                          offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
         }
     }
     return pos;
@@ -1143,38 +1159,45 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
     const int br0 = int(r0), br1 = int(r1) - 1;
-    // Direct band (with the vector sweep): no row is covered by more than `depth` lights, so no
-    // tile can saturate; the sweep then writes offsets as it goes (fillBandDirect) and the
-    // per-tile counts are not needed: per row only its lights and ids (the rects' widths), and
-    // the band's kept total is their sum. A band of more than BAND_ROWS * depth rects has a row
-    // of more than depth (every rect covers one of its rows at least), so it is not tried.
+    // Direct band (with the vector sweep): no tile can saturate, so the per-tile counts are not
+    // needed: the sweep writes offsets as it goes (fillBandDirect) and the band's kept total is
+    // the sum of its rects' areas. Shown on a coarse grid first: per row and segment of
+    // ROW_SWEEP_SEGMENT tiles, the lights overlapping it (a bound on each of its tiles'
+    // candidates; a 2D difference grid of n / 16 columns). A band of more than nr * depth rects
+    // has a row of more than depth (every rect covers one of its rows), so it is not tried; a
+    // band the coarse grid does not clear is counted per tile, and is direct still if no tile
+    // turns out to saturate.
     bandDirect[band] = 0;
     if (rowSweepEnabled() && e1 - e0 <= uint64_t(nr) * depth) {
-        int32_t lightsDiff[BAND_ROWS + 1] = {};
-        int64_t idsDiff[BAND_ROWS + 1] = {};
-        uint64_t widths = 0;
+        const uint32_t cols = (n + ROW_SWEEP_SEGMENT - 1) / ROW_SWEEP_SEGMENT, cstride = cols + 1;
+        growTo(s.coarseDiff, size_t(nr + 1) * cstride);
+        int32_t* cd = s.coarseDiff.data();
+        std::fill(cd, cd + size_t(nr + 1) * cstride, 0);
+        uint64_t widths = 0, area = 0;
         for (uint32_t e = e0; e < e1; ++e) {
             const TileRect& l = bandRects[e];
             const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
-            const int64_t w = int64_t(l.tx1) - l.tx0 + 1;
-            ++lightsDiff[y0];
-            --lightsDiff[y1 + 1];
-            idsDiff[y0] += w;
-            idsDiff[y1 + 1] -= w;
-            widths += uint64_t(w);
+            const uint32_t x0 = uint32_t(l.tx0) / ROW_SWEEP_SEGMENT, x1 = uint32_t(l.tx1) / ROW_SWEEP_SEGMENT;
+            const uint64_t w = uint64_t(l.tx1 - l.tx0 + 1);
+            cd[y0 * cstride + x0] += 1;
+            cd[y0 * cstride + x1 + 1] -= 1;
+            cd[(y1 + 1) * cstride + x0] -= 1;
+            cd[(y1 + 1) * cstride + x1 + 1] += 1;
+            widths += w;
+            area += w * (y1 - y0 + 1);
         }
-        uint32_t most = 0;
-        for (uint32_t y = 0, run = 0; y < nr; ++y) most = std::max(most, run += uint32_t(lightsDiff[y]));
-        if (most <= depth) {
-            uint64_t kept = 0;
-            int64_t ids = 0;
-            for (uint32_t y = 0, run = 0; y < nr; ++y) {
-                rowLights[r0 + y] = run += uint32_t(lightsDiff[y]);
-                ids += idsDiff[y];
-                rowStats[r0 + y] = {uint64_t(ids), uint64_t(ids), false};
-                kept += uint64_t(ids);
+        int32_t most = 0;
+        for (uint32_t y = 0; y < nr; ++y) {
+            int32_t* d = cd + size_t(y) * cstride;
+            const int32_t* above = y ? d - cstride : nullptr;
+            for (uint32_t x = 0, run = 0; x < cols; ++x) {
+                run += uint32_t(d[x]);
+                d[x] = int32_t(run) + (above ? above[x] : 0);
+                most = std::max(most, d[x]);
             }
-            lineKept[band] = kept;
+        }
+        if (uint32_t(most) <= depth) {
+            lineKept[band] = area;
             bandWidths[band] = widths;
             bandDirect[band] = 1;
             return;
@@ -1184,6 +1207,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     int32_t* diff = s.bandDiff.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
     int32_t rowDiff[BAND_ROWS + 1] = {};   // lights per row of the band
+    uint64_t widths = 0;
     for (uint32_t e = e0; e < e1; ++e) {
         const TileRect& l = bandRects[e];
         const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
@@ -1194,11 +1218,13 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         diff[(y1 + 1) * stride + x1 + 1] += 1;
         ++rowDiff[y0];
         --rowDiff[y1 + 1];
+        widths += x1 - x0 + 1;
     }
     for (uint32_t y = 0, run = 0; y < nr; ++y) rowLights[r0 + y] = run += uint32_t(rowDiff[y]);
     // Prefix sums along each row (the serial part: one add per tile), then down the band
     // (vectorizable, with the per-row statistics).
     uint64_t kept = 0;
+    bool saturates = false;
     uint32_t* cand = lineCand.data() + size_t(r0) * n;
     for (uint32_t y = 0; y < nr; ++y) {
         int32_t* d = diff + size_t(y) * stride;
@@ -1217,8 +1243,13 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         }
         rowStats[r0 + y] = {rowIds, rowKept, rowMax > depth};
         kept += rowKept;
+        saturates |= rowMax > depth;
     }
     lineKept[band] = kept;
+    if (rowSweepEnabled() && !saturates) {
+        bandWidths[band] = widths;
+        bandDirect[band] = 1;
+    }
 }
 
 // Pass 2 of a band, once every band's total is known (packLines):
@@ -1293,8 +1324,8 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& 
         return;
     }
     bandSweepInput(s, bandRects.data() + bandStart[band], ne);
-    growTo(s.segY0, size_t(ne) + ROW_SWEEP_LANES);
-    growTo(s.segY1, size_t(ne) + ROW_SWEEP_LANES);
+    for (auto* v : {&s.segY0, &s.segY1, &s.dirX0, &s.dirX1}) growTo(*v, size_t(ne) + ROW_SWEEP_LANES);
+    growTo(s.dirId, size_t(ne) + ROW_SWEEP_LANES);
     // Whole rows, or segments of 4 to 64 tiles, by planRowSweep's step costs (a gather step, five
     // compressed stores, counted 12): every tile tests all the band's rects, or each segment
     // gathers its rects once and its tiles test only those. A rect of w tiles overlaps about
