@@ -550,8 +550,8 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
               : __mmask16(0xffff)))
     uint32_t open = 0;
     for (uint32_t x = x0; x < x1; ++x) {
-        uint32_t k = count[x], c = 0;
-        if (k >= depth) continue;
+        uint32_t k = Running ? 0 : count[x], c = 0;
+        if (!Running && k >= depth) continue;
         const __m512i vx = _mm512_set1_epi32(int32_t(x));
         if constexpr (Running) offset[x] = pos;
         uint32_t* o = idx + offset[x];
@@ -696,7 +696,6 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
                 mr += uint32_t(__builtin_popcount(in));
             }
             padSweep(rid, rx0, rx1, mr);
-            std::fill(count + size_t(y) * n + seg, count + size_t(y) * n + end, 0u);
             sweepTilesAvx512<false, true>(seg, end, int32_t(r0 + y), rid, rx0, rx1, nullptr, nullptr, mr, depth,
                                           offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
         }
@@ -1169,20 +1168,24 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     // turns out to saturate.
     bandDirect[band] = 0;
     if (rowSweepEnabled() && e1 - e0 <= uint64_t(nr) * depth) {
+        // (four interleaved copies of the small grid: consecutive rects mostly hit the same
+        // cells, and one copy would chain every update through memory)
         const uint32_t cols = (n + ROW_SWEEP_SEGMENT - 1) / ROW_SWEEP_SEGMENT, cstride = cols + 1;
-        growTo(s.coarseDiff, size_t(nr + 1) * cstride);
+        const size_t cells = size_t(nr + 1) * cstride;
+        growTo(s.coarseDiff, 4 * cells);
         int32_t* cd = s.coarseDiff.data();
-        std::fill(cd, cd + size_t(nr + 1) * cstride, 0);
+        std::fill(cd, cd + 4 * cells, 0);
         uint64_t widths = 0, area = 0;
         for (uint32_t e = e0; e < e1; ++e) {
             const TileRect& l = bandRects[e];
             const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
             const uint32_t x0 = uint32_t(l.tx0) / ROW_SWEEP_SEGMENT, x1 = uint32_t(l.tx1) / ROW_SWEEP_SEGMENT;
             const uint64_t w = uint64_t(l.tx1 - l.tx0 + 1);
-            cd[y0 * cstride + x0] += 1;
-            cd[y0 * cstride + x1 + 1] -= 1;
-            cd[(y1 + 1) * cstride + x0] -= 1;
-            cd[(y1 + 1) * cstride + x1 + 1] += 1;
+            int32_t* c = cd + (e & 3) * cells;
+            c[y0 * cstride + x0] += 1;
+            c[y0 * cstride + x1 + 1] -= 1;
+            c[(y1 + 1) * cstride + x0] -= 1;
+            c[(y1 + 1) * cstride + x1 + 1] += 1;
             widths += w;
             area += w * (y1 - y0 + 1);
         }
@@ -1191,7 +1194,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
             int32_t* d = cd + size_t(y) * cstride;
             const int32_t* above = y ? d - cstride : nullptr;
             for (uint32_t x = 0, run = 0; x < cols; ++x) {
-                run += uint32_t(d[x]);
+                run += uint32_t(d[x] + d[x + cells] + d[x + 2 * cells] + d[x + 3 * cells]);
                 d[x] = int32_t(run) + (above ? above[x] : 0);
                 most = std::max(most, d[x]);
             }

@@ -123,7 +123,15 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
     const M4 empty = ~(x0 <= x1) | ~(y0 <= y1) | (x1 <= zero) | (y1 <= zero) | (x0 >= f.width) | (y0 >= f.height);
     const V4 cx0 = x0 < zero ? zero : x0, cy0 = y0 < zero ? zero : y0;
     const V4 cx1 = f.width < x1 ? f.width + zero : x1, cy1 = f.height < y1 ? f.height + zero : y1;
-    const V4 qx0 = cx0 / tileSize, qy0 = cy0 / tileSize, qx1 = cx1 / tileSize, qy1 = cy1 / tileSize;
+    // Dividing by a power of two is multiplying by its exact reciprocal: the same correctly
+    // rounded result, without four divisions (the usual tile sizes are powers of two).
+    V4 qx0, qy0, qx1, qy1;
+    if (const uint32_t ts = uint32_t(tileSize); (ts & (ts - 1)) == 0 && float(ts) == tileSize) {
+        const float inv = 1.0f / tileSize;
+        qx0 = cx0 * inv, qy0 = cy0 * inv, qx1 = cx1 * inv, qy1 = cy1 * inv;
+    } else {
+        qx0 = cx0 / tileSize, qy0 = cy0 / tileSize, qx1 = cx1 / tileSize, qy1 = cy1 / tileSize;
+    }
     const M4 lx = __builtin_convertvector(qx0, M4), ly = __builtin_convertvector(qy0, M4);
     M4 hx = __builtin_convertvector(qx1, M4), hy = __builtin_convertvector(qy1, M4);
     hx = hx + (__builtin_convertvector(hx, V4) == qx1);  // true lanes are -1
