@@ -704,6 +704,70 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
 }
 #endif
 
+#if defined(TL_SPHERE_AVX512)
+// The TileRects (12 bytes: id, tx0|ty0, tx1|ty1) of up to 16 lanes from three dword vectors:
+// output dword d = 3k + f is field f of lane k, by two two-source permutes per 16 dwords.
+struct RectInterleave {
+    alignas(64) int32_t first[3][16], second[3][16];
+    RectInterleave()
+    {
+        for (int o = 0; o < 3; ++o)
+            for (int j = 0; j < 16; ++j) {
+                const int d = 16 * o + j, k = d / 3, fld = d % 3;
+                first[o][j] = fld == 0 ? k : (fld == 1 ? 16 + k : 0);
+                second[o][j] = fld == 2 ? 16 + k : j;
+            }
+    }
+};
+const RectInterleave gRectInterleave;
+
+// Lights [i, i1) 16 at a time while 16 remain (advances i): the visible ones counted, those
+// touching a tile appended at dst[slot..] as rects in ascending id, by compress and masked
+// stores; a group with a light reaching the near plane is emitted lane by lane by `general`
+// (called with the group's first id, its Sphere16), which returns the new slot.
+template <class General>
+__attribute__((target("avx512f,popcnt"))) size_t rects16Avx512(const FrameCtx& f, const glm::vec4* lights, size_t& i,
+                                                               size_t i1, TileRect* dst, size_t slot, uint32_t& visible,
+                                                               General&& general)
+{
+    const TileGrid& g = f.grid;
+    const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512i low16 = _mm512_set1_epi32(0xffff);
+    __m512i first[3], second[3];
+    for (int o = 0; o < 3; ++o) {
+        first[o] = _mm512_load_si512(gRectInterleave.first[o]);
+        second[o] = _mm512_load_si512(gRectInterleave.second[o]);
+    }
+    for (; i + 16 <= i1; i += 16) {
+        detail::Sphere16 o;
+        detail::sphereVec16(f.sf, lights + i, o, float(g.tileSize), int32_t(g.tilesX), int32_t(g.tilesY));
+        visible += uint32_t(__builtin_popcount(~o.culled & 0xffffu));
+        if (o.general) {
+            slot = general(i, o, slot);
+            continue;
+        }
+        const __mmask16 keep = __mmask16(~o.culled & ~o.none & 0xffffu);
+        const uint32_t p = uint32_t(__builtin_popcount(keep));
+        if (!p) continue;
+        const __m512i id = _mm512_add_epi32(_mm512_set1_epi32(int32_t(i)), iota);
+        // (the maskz shifts: the plain ones trip GCC 12's -Wmaybe-uninitialized)
+        const __mmask16 all = 0xffff;
+        const __m512i lo = _mm512_or_si512(_mm512_and_si512((__m512i)o.tx0, low16), _mm512_maskz_slli_epi32(all, (__m512i)o.ty0, 16));
+        const __m512i hi = _mm512_or_si512(_mm512_and_si512((__m512i)o.tx1, low16), _mm512_maskz_slli_epi32(all, (__m512i)o.ty1, 16));
+        const __m512i v0 = _mm512_maskz_compress_epi32(keep, id), v1 = _mm512_maskz_compress_epi32(keep, lo),
+                      v2 = _mm512_maskz_compress_epi32(keep, hi);
+        int32_t* out = reinterpret_cast<int32_t*>(dst + slot);
+        for (uint32_t q = 0, words = 3 * p; q < 3 && 16 * q < words; ++q) {
+            const uint32_t n = std::min(16u, words - 16 * q);
+            const __m512i w = _mm512_permutex2var_epi32(_mm512_permutex2var_epi32(v0, first[q], v1), second[q], v2);
+            _mm512_mask_storeu_epi32(out + 16 * q, __mmask16((1u << n) - 1u), w);
+        }
+        slot += p;
+    }
+    return slot;
+}
+#endif
+
 }  // namespace
 
 bool setVectorRowSweep(bool allowed)
@@ -1090,6 +1154,25 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     };
     size_t i = i0;
     if (f.method == BoundsMethod::Sphere) {
+#if defined(TL_SPHERE_AVX512)
+        if (rowSweepEnabled()) {   // the AVX-512 paths (TILELAB_CPU_AVX512)
+            auto general = [&](size_t base, const detail::Sphere16& o, size_t at) {
+                slot = at;
+                for (uint32_t k = 0; k < 16; ++k) {
+                    if (o.culled >> k & 1u) continue;
+                    const uint32_t id = uint32_t(base + k);
+                    if (o.general >> k & 1u) {
+                        const glm::vec3 ck(o.cx[k], o.cy[k], o.cz[k]);
+                        emit(id, gpu::tl_boundsSphereUnculled(ck, lights[id].w, f.view.proj, f.view.viewport));
+                    } else if (!(o.none >> k & 1u)) {
+                        dst[slot++] = {id, int16_t(o.tx0[k]), int16_t(o.ty0[k]), int16_t(o.tx1[k]), int16_t(o.ty1[k])};
+                    }
+                }
+                return slot;
+            };
+            slot = rects16Avx512(f, lights.data(), i, i1, dst, slot, visible, general);
+        }
+#endif
 #if defined(__SSE2__)
         for (; i + 4 <= i1; i += 4) {
             uint8_t st[4];

@@ -23,6 +23,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 namespace tl::binning::detail {
 
@@ -52,11 +55,12 @@ struct SphereFrame {
     }
 };
 
-// Ops written once as a template so that T = float and T = 4-lane vector do the same thing.
-template <class T, class M, T (*SqrtFn)(T)> struct SphereMath {
-    // Returns the cull mask pieces through references; `simple` lanes get rect.
-    static inline void run(const SphereFrame& f, T x, T y, T z, T r, M& culled, M& simple, T& cx, T& cy, T& cz,
-                           T& rx0, T& ry0, T& rx1, T& ry1)
+// Ops written once as a template so that T = float and T = 4- or 16-lane vector do the same
+// thing: cull() up to the two square roots' arguments, rect() from the roots on (split so that
+// the 16-lane caller, an AVX-512 target function, can take the roots itself).
+template <class T, class M> struct SphereMath {
+    static inline void cull(const SphereFrame& f, const T& x, const T& y, const T& z, const T& r, M& culled,
+                            M& simple, T& cx, T& cy, T& cz, T& d, T& inv, T& sx2, T& sy2)
     {
         const T negR = T{} - r;
         culled = M{};
@@ -67,18 +71,31 @@ template <class T, class M, T (*SqrtFn)(T)> struct SphereMath {
         cx = T{} + f.vm[0][0] * x + f.vm[1][0] * y + f.vm[2][0] * z + f.vm[3][0];
         cy = T{} + f.vm[0][1] * x + f.vm[1][1] * y + f.vm[2][1] * z + f.vm[3][1];
         cz = T{} + f.vm[0][2] * x + f.vm[1][2] * y + f.vm[2][2] * z + f.vm[3][2];
-        const T d = T{} - cz;
+        d = T{} - cz;
         simple = M(d - r > f.nearZ);
         const T den = (d - r) * (d + r);
-        const T inv = T{} + 1.0f / den;
-        const T sx = SqrtFn(cx * cx + den);
-        const T sy = SqrtFn(cy * cy + den);
+        inv = T{} + 1.0f / den;
+        sx2 = cx * cx + den;
+        sy2 = cy * cy + den;
+    }
+    static inline void rect(const SphereFrame& f, const T& r, const T& cx, const T& cy, const T& d, const T& inv,
+                            const T& sx, const T& sy, T& rx0, T& ry0, T& rx1, T& ry1)
+    {
         const T qx0 = (cx * d - r * sx) * inv, qx1 = (cx * d + r * sx) * inv;
         const T qy0 = (cy * d - r * sy) * inv, qy1 = (cy * d + r * sy) * inv;
         rx0 = ((f.p00 * qx0 - f.p20) * 0.5f + 0.5f) * f.width;
         rx1 = ((f.p00 * qx1 - f.p20) * 0.5f + 0.5f) * f.width;
         ry0 = ((f.p11 * qy0 - f.p21) * 0.5f + 0.5f) * f.height;
         ry1 = ((f.p11 * qy1 - f.p21) * 0.5f + 0.5f) * f.height;
+    }
+    // Returns the cull mask pieces through references; `simple` lanes get rect.
+    template <T (*SqrtFn)(T)>
+    static inline void run(const SphereFrame& f, T x, T y, T z, T r, M& culled, M& simple, T& cx, T& cy, T& cz,
+                           T& rx0, T& ry0, T& rx1, T& ry1)
+    {
+        T d, inv, sx2, sy2;
+        cull(f, x, y, z, r, culled, simple, cx, cy, cz, d, inv, sx2, sy2);
+        rect(f, r, cx, cy, d, inv, SqrtFn(sx2), SqrtFn(sy2), rx0, ry0, rx1, ry1);
     }
 };
 
@@ -89,7 +106,7 @@ inline SphereStatus sphereScalar(const SphereFrame& f, const glm::vec4& l, glm::
 {
     bool culled = false, simple = false;
     float cx, cy, cz, x0, y0, x1, y1;
-    SphereMath<float, bool, scalarSqrt>::run(f, l.x, l.y, l.z, l.w, culled, simple, cx, cy, cz, x0, y0, x1, y1);
+    SphereMath<float, bool>::run<scalarSqrt>(f, l.x, l.y, l.z, l.w, culled, simple, cx, cy, cz, x0, y0, x1, y1);
     c = glm::vec3(cx, cy, cz);
     rect = glm::vec4(x0, y0, x1, y1);
     if (culled) return SphereCulled;
@@ -118,7 +135,7 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
     const V4 z = {l[0].z, l[1].z, l[2].z, l[3].z}, r = {l[0].w, l[1].w, l[2].w, l[3].w};
     M4 culled, simple;
     V4 cx, cy, cz, x0, y0, x1, y1;
-    SphereMath<V4, M4, vecSqrt>::run(f, x, y, z, r, culled, simple, cx, cy, cz, x0, y0, x1, y1);
+    SphereMath<V4, M4>::run<vecSqrt>(f, x, y, z, r, culled, simple, cx, cy, cz, x0, y0, x1, y1);
     const V4 zero = {0, 0, 0, 0};
     const M4 empty = ~(x0 <= x1) | ~(y0 <= y1) | (x1 <= zero) | (y1 <= zero) | (x0 >= f.width) | (y0 >= f.height);
     const V4 cx0 = x0 < zero ? zero : x0, cy0 = y0 < zero ? zero : y0;
@@ -151,6 +168,83 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
         tiles[k][2] = none[k] ? 0 : hx[k];
         tiles[k][3] = hy[k];
     }
+}
+#endif
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define TL_SPHERE_AVX512 1
+// 16 lights per step (callers check __builtin_cpu_supports("avx512f")): the same operations as
+// sphereVec4 lane for lane, on 512-bit vectors. Sphere16 holds the per-lane results.
+typedef float V16 __attribute__((vector_size(64)));
+typedef int32_t M16 __attribute__((vector_size(64)));
+struct Sphere16 {
+    uint32_t culled, general;   // lane masks: culled; visible but reaching the near plane
+    uint32_t none;              // simple lanes whose tile rect is empty (off screen)
+    M16 tx0, ty0, tx1, ty1;     // tile rects of the simple lanes
+    V16 cx, cy, cz;             // view-space centres
+};
+__attribute__((target("avx512f"), always_inline)) inline V16 vecSqrt16(V16 v)
+{
+    const V16 zero = {};
+    const M16 pos = v > zero;
+    const V16 s = (V16)_mm512_maskz_sqrt_ps(__mmask16(0xffff), (__m512)v);
+    return (V16)((M16)s & pos);
+}
+__attribute__((target("avx512f"), always_inline)) inline M16 selectM16(M16 m, M16 a, M16 b) { return (m & a) | (~m & b); }
+__attribute__((target("avx512f"), always_inline)) inline uint32_t laneMask16(M16 m)
+{
+    return uint32_t(_mm512_cmpneq_epi32_mask((__m512i)m, _mm512_setzero_si512()));
+}
+
+// Lights l[0..16).
+__attribute__((target("avx512f"), always_inline)) inline void sphereVec16(const SphereFrame& f, const glm::vec4* l,
+                                                                          Sphere16& o, float tileSize, int32_t tilesX,
+                                                                          int32_t tilesY)
+{
+    // Four lights (xyzw) per load; x, y, z, r gathered by two-source permutes.
+    const float* p = &l[0].x;
+    const __m512 l0 = _mm512_loadu_ps(p), l1 = _mm512_loadu_ps(p + 16), l2 = _mm512_loadu_ps(p + 32),
+                 l3 = _mm512_loadu_ps(p + 48);
+    const __m512i lo = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29);
+    const __m512i hi = _mm512_setr_epi32(2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31);
+    const __m512i first = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+    const __m512i second = _mm512_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+    const __m512 xyAB = _mm512_permutex2var_ps(l0, lo, l1), xyCD = _mm512_permutex2var_ps(l2, lo, l3);
+    const __m512 zwAB = _mm512_permutex2var_ps(l0, hi, l1), zwCD = _mm512_permutex2var_ps(l2, hi, l3);
+    const V16 x = (V16)_mm512_permutex2var_ps(xyAB, first, xyCD), y = (V16)_mm512_permutex2var_ps(xyAB, second, xyCD);
+    const V16 z = (V16)_mm512_permutex2var_ps(zwAB, first, zwCD), r = (V16)_mm512_permutex2var_ps(zwAB, second, zwCD);
+    M16 culled, simple;
+    V16 d, inv, sx2, sy2, x0, y0, x1, y1;
+    SphereMath<V16, M16>::cull(f, x, y, z, r, culled, simple, o.cx, o.cy, o.cz, d, inv, sx2, sy2);
+    SphereMath<V16, M16>::rect(f, r, o.cx, o.cy, d, inv, vecSqrt16(sx2), vecSqrt16(sy2), x0, y0, x1, y1);
+    const V16 zero = {};
+    const V16 width = zero + f.width, height = zero + f.height;
+    const M16 empty = ~(x0 <= x1) | ~(y0 <= y1) | (x1 <= zero) | (y1 <= zero) | (x0 >= width) | (y0 >= height);
+    const V16 cx0 = x0 < zero ? zero : x0, cy0 = y0 < zero ? zero : y0;
+    const V16 cx1 = width < x1 ? width : x1, cy1 = height < y1 ? height : y1;
+    V16 qx0, qy0, qx1, qy1;   // (see sphereVec4)
+    if (const uint32_t ts = uint32_t(tileSize); (ts & (ts - 1)) == 0 && float(ts) == tileSize) {
+        const float inv = 1.0f / tileSize;
+        qx0 = cx0 * inv, qy0 = cy0 * inv, qx1 = cx1 * inv, qy1 = cy1 * inv;
+    } else {
+        qx0 = cx0 / tileSize, qy0 = cy0 / tileSize, qx1 = cx1 / tileSize, qy1 = cy1 / tileSize;
+    }
+    const M16 lx = __builtin_convertvector(qx0, M16), ly = __builtin_convertvector(qy0, M16);
+    M16 hx = __builtin_convertvector(qx1, M16), hy = __builtin_convertvector(qy1, M16);
+    hx = hx + (__builtin_convertvector(hx, V16) == qx1);
+    hy = hy + (__builtin_convertvector(hy, V16) == qy1);
+    const M16 lastX = M16{} + (tilesX - 1), lastY = M16{} + (tilesY - 1);
+    hx = hx > lastX ? lastX : hx;
+    hy = hy > lastY ? lastY : hy;
+    const M16 lx2 = lx > lastX ? lastX : lx, ly2 = ly > lastY ? lastY : ly;
+    const M16 none = empty | (lx2 > hx) | (ly2 > hy);
+    o.culled = laneMask16(culled);
+    o.general = ~o.culled & ~laneMask16(simple) & 0xffffu;
+    o.none = laneMask16(none);
+    o.tx0 = selectM16(none, M16{} + 1, lx2);
+    o.ty0 = ly2;
+    o.tx1 = selectM16(none, M16{}, hx);
+    o.ty1 = hy;
 }
 #endif
 

@@ -332,6 +332,32 @@ TEST(CpuBinnerDeterminism, ThesisAndFastGiveTheSameLists)
     }
 }
 
+// Without the lights around the eye, no light reaches the near plane, so (on AVX-512 CPUs) the
+// fast variant emits whole groups of 16 rects by compressed stores: the same lists as the thesis
+// loop, for tile sizes that are and are not powers of two, saturating or not, 1 to 3 threads.
+TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisWithoutNearLights)
+{
+    for (uint32_t tileSize : {16u, 7u, 32u}) {
+        const TileGrid g = TileGrid::make(1000, 563, tileSize);
+        for (uint32_t seed = 1; seed <= 4; ++seed) {
+            Scene s = test::randomScene(seed * 53 + tileSize, g, 2000);
+            std::vector<glm::vec4> far;
+            for (size_t i = 0; i < s.lights.size(); ++i)
+                if (i % 10) far.push_back(s.lights[i]);   // randomScene puts every 10th near the eye
+            s.lights = far;
+            for (uint32_t depth : {8u, 512u}) {
+                const TileLists a = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, false));
+                for (int threads : {1, 2, 3}) {
+                    const TileLists b = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
+                    ASSERT_TRUE(test::sameLists(a, b)) << "tile " << tileSize << " seed " << seed << " depth " << depth
+                                                       << " threads " << threads;
+                    ASSERT_EQ(a.visibleLights, b.visibleLights);
+                }
+            }
+        }
+    }
+}
+
 TEST(CpuBinnerDeterminism, FastIdenticalAcrossThreadCounts)
 {
     const TileGrid g = TileGrid::make(1000, 563, 16);

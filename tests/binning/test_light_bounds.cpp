@@ -227,6 +227,24 @@ TEST(BinningNames, ParseAndPrint)
 // for lights fully beyond the near plane the same tiles as clipping and converting the scalar
 // pixel rect (tl_clipRectToViewport + tl_pixelRectToTiles), bit for bit. Tile size 1 puts rect
 // edges on tile boundaries now and then (the ceil(q) - 1 correction of the vector conversion).
+#if defined(TL_SPHERE_AVX512)
+// sphereVec16's lanes in sphereVec4's array form.
+__attribute__((target("avx512f"), noinline)) static void sphere16ToArrays(const tl::binning::detail::SphereFrame& f,
+                                                                           const glm::vec4* l, uint8_t st[16],
+                                                                           float c[16][3], int32_t t[16][4],
+                                                                           const TileGrid& g)
+{
+    using namespace tl::binning::detail;
+    Sphere16 o;
+    sphereVec16(f, l, o, float(g.tileSize), int32_t(g.tilesX), int32_t(g.tilesY));
+    for (int k = 0; k < 16; ++k) {
+        st[k] = (o.culled >> k & 1u) ? SphereCulled : ((o.general >> k & 1u) ? SphereGeneral : SphereSimple);
+        c[k][0] = o.cx[k], c[k][1] = o.cy[k], c[k][2] = o.cz[k];
+        t[k][0] = o.tx0[k], t[k][1] = o.ty0[k], t[k][2] = o.tx1[k], t[k][3] = o.ty1[k];
+    }
+}
+#endif
+
 TEST(SphereSoa, VectorLanesEqualScalar)
 {
     using namespace tl::binning::detail;
@@ -293,6 +311,23 @@ TEST(SphereSoa, VectorLanesEqualScalar)
                 }
             }
             EXPECT_GT(simple, s.lights.size() / 4);
+#if defined(TL_SPHERE_AVX512)
+            // The 16-lane path (the fast variant on AVX-512 CPUs), lane for lane the same.
+            if (__builtin_cpu_supports("avx512f")) {
+                size_t general = 0;
+                for (size_t i = 0; i + 16 <= s.lights.size(); i += 16) {
+                    uint8_t st[16];
+                    float c[16][3];
+                    int32_t t[16][4];
+                    sphere16ToArrays(f, s.lights.data() + i, st, c, t, g);
+                    for (int k = 0; k < 16; ++k) {
+                        check(i + k, st[k], c[k], t[k]);
+                        general += st[k] == SphereGeneral;
+                    }
+                }
+                EXPECT_GT(general, 0u);   // lanes that reach the near plane occur too
+            }
+#endif
         }
     }
 }
