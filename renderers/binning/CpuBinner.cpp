@@ -549,6 +549,38 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
                           _mm512_cmpge_epi32_mask(_mm512_loadu_si512(yhi + (c)), vy))                           \
               : __mmask16(0xffff)))
     uint32_t open = 0;
+    if constexpr (Running && !RowTest) {
+        // A direct band's row segment: no list can reach depth, and with at most two steps of
+        // lights (the common case) they stay in registers across the segment's tiles.
+        if (m == 0) {
+            for (uint32_t x = x0; x < x1; ++x) offset[x] = pos, count[x] = 0;
+            return x1 - x0;
+        }
+        if (m <= 2 * ROW_SWEEP_LANES) {   // (padding fills whole steps only: m > 0 here)
+            const __m512i lo0 = _mm512_loadu_si512(lo), hi0 = _mm512_loadu_si512(hi), id0 = _mm512_loadu_si512(id);
+            const bool two = m > ROW_SWEEP_LANES;   // (padded to whole steps: both are valid then)
+            const __m512i lo1 = two ? _mm512_loadu_si512(lo + ROW_SWEEP_LANES) : lo0,
+                          hi1 = two ? _mm512_loadu_si512(hi + ROW_SWEEP_LANES) : hi0,
+                          id1 = two ? _mm512_loadu_si512(id + ROW_SWEEP_LANES) : id0;
+            for (uint32_t x = x0; x < x1; ++x) {
+                const __m512i vx = _mm512_set1_epi32(int32_t(x));
+                offset[x] = pos;
+                const __mmask16 in0 = _mm512_cmple_epi32_mask(lo0, vx) & _mm512_cmpge_epi32_mask(hi0, vx);
+                const uint32_t p0 = uint32_t(__builtin_popcount(in0));
+                _mm512_mask_storeu_epi32(idx + pos, __mmask16((1u << p0) - 1u), _mm512_maskz_compress_epi32(in0, id0));
+                uint32_t k = p0;
+                if (two) {
+                    const __mmask16 in1 = _mm512_cmple_epi32_mask(lo1, vx) & _mm512_cmpge_epi32_mask(hi1, vx);
+                    const uint32_t p1 = uint32_t(__builtin_popcount(in1));
+                    _mm512_mask_storeu_epi32(idx + pos + k, __mmask16((1u << p1) - 1u), _mm512_maskz_compress_epi32(in1, id1));
+                    k += p1;
+                }
+                count[x] = k;
+                pos += k;
+            }
+            return x1 - x0;
+        }
+    }
     for (uint32_t x = x0; x < x1; ++x) {
         uint32_t k = Running ? 0 : count[x], c = 0;
         if (!Running && k >= depth) continue;

@@ -339,8 +339,9 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisWithoutNearLights)
 {
     for (uint32_t tileSize : {16u, 7u, 32u}) {
         const TileGrid g = TileGrid::make(1000, 563, tileSize);
-        for (uint32_t seed = 1; seed <= 4; ++seed) {
-            Scene s = test::randomScene(seed * 53 + tileSize, g, 2000);
+        for (uint32_t seed = 1; seed <= 6; ++seed) {
+            // (sparse scenes too: row segments without a light after ones with lights)
+            Scene s = test::randomScene(seed * 53 + tileSize, g, seed <= 4 ? 2000 : 60);
             std::vector<glm::vec4> far;
             for (size_t i = 0; i < s.lights.size(); ++i)
                 if (i % 10) far.push_back(s.lights[i]);   // randomScene puts every 10th near the eye
