@@ -19,7 +19,8 @@
 //           refineRows here is an extension, kept so both variants can be compared with it too.
 //   Sphere bounds (both variants, bit-identical): world-space cull, then for spheres fully
 //           beyond the near plane a closed form (one sqrt per axis, SphereSoa.h; the fast
-//           variant runs it 4 lights per SSE op), else the exact near-clipped projection.
+//           variant runs it 4 lights per SSE op, or 16 per AVX-512 step with the rects
+//           emitted by compressed stores), else the exact near-clipped projection.
 //   Fast, Drop, plain rects (refineRows off or a corner method): lights in chunks per thread
 //           (bounds, compacted tile rects, band lists of 4 tile rows), then bands handed out
 //           dynamically, twice: first per light O(1) on a 2D difference grid (exact candidate and
