@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -538,8 +539,9 @@ inline void bandSweepInput(Scratch& s, const TileRect* br, uint32_t ne)
 template <bool RowTest, bool Running>
 __attribute__((target("avx512f,popcnt"))) inline uint32_t
 sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const int32_t* lo, const int32_t* hi,
-                 const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth, uint32_t* offset,
-                 uint32_t* count, uint32_t* idx, uint32_t& pos)
+                 const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth,
+                 std::conditional_t<Running, uint32_t*, const uint32_t*> offset, uint32_t* count, uint32_t* idx,
+                 uint32_t& pos)
 {
     const __m512i vy = _mm512_set1_epi32(y);
 #define TL_COVERS(c, vx)                                                                                       \
@@ -615,7 +617,7 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
 // `plan`.
 template <bool RowTest>
 __attribute__((target("avx512f,popcnt"))) void
-sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan, uint32_t* offset,
+sweepRowAvx512(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan, const uint32_t* offset,
                uint32_t* count, uint32_t* idx)
 {
     uint32_t pos = 0;   // (not Running)
@@ -666,9 +668,8 @@ inline void sweepRowLists(Scratch& s, bool bandInput, uint32_t m, int32_t y, uin
                           const uint32_t* offset, uint32_t* count, uint32_t* idx)
 {
 #if defined(TL_ROW_SWEEP_AVX512)
-    uint32_t* off = const_cast<uint32_t*>(offset);   // only read (not Running)
-    if (bandInput) sweepRowAvx512<true>(s, m, y, n, depth, plan, off, count, idx);
-    else sweepRowAvx512<false>(s, m, y, n, depth, plan, off, count, idx);
+    if (bandInput) sweepRowAvx512<true>(s, m, y, n, depth, plan, offset, count, idx);
+    else sweepRowAvx512<false>(s, m, y, n, depth, plan, offset, count, idx);
 #else
     (void)s, (void)bandInput, (void)m, (void)y, (void)n, (void)depth, (void)plan, (void)offset, (void)count, (void)idx;
     assert(false && "planRowSweep never chooses the sweep without it");
@@ -827,7 +828,8 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> bandStart;         // per band: where its rects start in bandRects
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
     std::vector<uint32_t> bandOrder;         // the order bands are handed out in (dearest first)
-    std::vector<uint8_t> bandDirect;         // per band: no row has more than depth lights (countBand)
+    std::vector<uint8_t> bandDirect;         // per band: no tile can saturate (countBand; its rows'
+                                             // rowLights / rowStats are then not used)
     std::vector<uint64_t> bandWidths;        // direct bands: the sum of their rects' widths in tiles
     template <class Cost> void orderBands(Cost&& cost)
     {
