@@ -18,6 +18,7 @@
 #      bounds off / bitmask), tiled-gpu at 100k landscape lights by tile size, the culling split
 #      (gpu_tiling_fine_ms) at 16k-1M lights, a 1M clustered
 #      screenshot, the CPU binning benchmark (the AVX-512 row sweep on the machine's cores)
+#   7: stage 6 without the CPU benchmark (a short call), the screenshot at 1920x1080
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -115,6 +116,18 @@ case "$STAGE" in
       --frames 6 --screenshot "$OUT/clustered-1m-r0.2.png" --timings "$OUT/clustered-1m-r0.2.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
     bench_binning 90
+    ;;
+  7)   # stage 6 without the CPU benchmark, for a short call (< 200 s)
+    sweep 80 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
+      --sweep-axis light_radius=0.1,0.2,0.3
+    sweep 40 split assets/sweeps/gpu-tiling.json --sweep-axis renderer=tiled-gpu --sweep-axis lights=16384,100000,1000000 \
+      --sweep-axis depth_bounds=off,bitmask
+    sweep 25 landscape-100k assets/sweeps/gpu-tiling.json --sweep-axis scene=landscape --sweep-axis lights=100000 \
+      --sweep-axis renderer=tiled-gpu --sweep-axis depth_bounds=off --sweep-axis tile_size=16,32
+    timeout 25 $BIN --headless --scene atrium --camera bench --renderer clustered --lights 1000000 --light-radius 0.2 \
+      --width 1920 --height 1080 --frames 6 --screenshot "$OUT/clustered-1m-r0.2.png" --timings "$OUT/clustered-1m-r0.2.csv" 2>>"$OUT/stderr.txt"
+    echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
