@@ -401,6 +401,17 @@ bool rowSweepEnabled()
     return v == 1;
 }
 
+// planFill may cut a heavy direct band into row pieces; TILELAB_CPU_SPLIT_BANDS=0 turns that
+// off (the lists are the same either way: for benchmarks on machines with many cores).
+bool splitBandsEnabled()
+{
+    static const bool on = [] {
+        const char* env = std::getenv("TILELAB_CPU_SPLIT_BANDS");
+        return !(env && std::strcmp(env, "0") == 0);
+    }();
+    return on;
+}
+
 // How one row's lists get built. segment: 0 = not by the sweep (the caller appends or walks);
 // n or more = every tile tests all the input's lights; else the segment width.
 struct RowPlan {
@@ -677,16 +688,16 @@ inline void sweepRowLists(Scratch& s, bool bandInput, uint32_t m, int32_t y, uin
 }
 
 #if defined(TL_ROW_SWEEP_AVX512)
-// A direct band (see countBand) of rows r0..r0+nr-1 from its rects (the sweep input, m of them):
-// segment by segment (`segment` tiles; n = the whole row), the rects overlapping the segment
-// compressed out once for all the band's rows, then per row those covering it, and the row's
-// tiles of the segment swept against them, each tile's list laid right after the previous one's from
-// `pos`. The lists thus lie segment by segment, row by row, tile by tile inside the band's range
-// (any order is valid: they are read through offset / count). Returns where the last list ends.
-__attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch& s, uint32_t m, uint32_t r0, uint32_t nr,
-                                                                      uint32_t n, uint32_t depth, uint32_t segment,
-                                                                      uint32_t* offset, uint32_t* count, uint32_t* idx,
-                                                                      uint32_t pos)
+// Rows ya..yb-1 of a direct band (see countBand) of rows from r0, from its rects (the sweep
+// input, m of them): segment by segment (`segment` tiles; n = the whole row), the rects
+// overlapping the segment (and, for a piece of the band, its rows) compressed out once for all
+// those rows, then per row those covering it, and the row's tiles of the segment swept against
+// them, each tile's list laid right after the previous one's from the row's position rowPos[y]
+// (advanced). A row's lists thus lie tile by tile from where the row starts.
+__attribute__((target("avx512f,popcnt"))) void sweepBandDirectAvx512(Scratch& s, uint32_t m, uint32_t r0, uint32_t ya,
+                                                                  uint32_t yb, bool piece, uint32_t n, uint32_t depth,
+                                                                  uint32_t segment, uint32_t* offset, uint32_t* count,
+                                                                  uint32_t* idx, uint32_t* rowPos)
 {
     const uint32_t* ids = s.swId.data();
     const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data(), *y0 = s.swY0.data(), *y1 = s.swY1.data();
@@ -701,10 +712,14 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
         const int32_t *gx0 = x0, *gx1 = x1, *gy0 = y0, *gy1 = y1;
         if (end - seg < n) {
             const __m512i lo = _mm512_set1_epi32(int32_t(seg)), hi = _mm512_set1_epi32(int32_t(end - 1));
+            const __m512i top = _mm512_set1_epi32(int32_t(r0 + yb - 1)), bottom = _mm512_set1_epi32(int32_t(r0 + ya));
             ms = 0;
             for (uint32_t c = 0; c < m; c += ROW_SWEEP_LANES) {   // (see sweepRowAvx512's gather)
                 const __m512i a = _mm512_loadu_si512(x0 + c), b = _mm512_loadu_si512(x1 + c);
-                const __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
+                __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
+                if (piece)
+                    in &= _mm512_cmple_epi32_mask(_mm512_loadu_si512(y0 + c), top) &
+                          _mm512_cmpge_epi32_mask(_mm512_loadu_si512(y1 + c), bottom);
                 _mm512_storeu_si512(sid + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(ids + c)));
                 _mm512_storeu_si512(sx0 + ms, _mm512_maskz_compress_epi32(in, a));
                 _mm512_storeu_si512(sx1 + ms, _mm512_maskz_compress_epi32(in, b));
@@ -717,7 +732,7 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
         }
         // Per row, the segment's lights covering the row compressed out again (a few steps), so
         // that its tiles test neither other rows' lights nor rows.
-        for (uint32_t y = 0; y < nr; ++y) {
+        for (uint32_t y = ya; y < yb; ++y) {
             const __m512i vy = _mm512_set1_epi32(int32_t(r0 + y));
             uint32_t mr = 0;
             for (uint32_t c = 0; c < ms; c += ROW_SWEEP_LANES) {
@@ -730,10 +745,9 @@ __attribute__((target("avx512f,popcnt"))) uint32_t sweepBandDirectAvx512(Scratch
             }
             padSweep(rid, rx0, rx1, mr);
             sweepTilesAvx512<false, true>(seg, end, int32_t(r0 + y), rid, rx0, rx1, nullptr, nullptr, mr, depth,
-                                          offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
+                                          offset + size_t(y) * n, count + size_t(y) * n, idx, rowPos[y]);
         }
     }
-    return pos;
 }
 #endif
 
@@ -829,8 +843,16 @@ struct CpuBinner::Impl {
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
     std::vector<uint32_t> bandOrder;         // the order bands are handed out in (dearest first)
     std::vector<uint8_t> bandDirect;         // per band: no tile can saturate (countBand; its rows'
-                                             // rowLights / rowStats are then not used)
+                                             // rowLights are then not used, rowStats only for .kept)
     std::vector<uint64_t> bandWidths;        // direct bands: the sum of their rects' widths in tiles
+    // The fill pass's work: whole bands, or a heavy direct band's rows in a few pieces (its lists
+    // lie row by row, so a piece's start is known from the rows' kept totals), dearest first.
+    struct FillUnit {
+        uint32_t band, y0, y1;   // rows y0..y1-1 of the band
+        uint64_t cost;
+    };
+    std::vector<FillUnit> fillUnits;
+    void planFill(int threads, uint32_t rows);
     template <class Cost> void orderBands(Cost&& cost)
     {
         bandOrder.resize(bandCount);
@@ -890,7 +912,7 @@ struct CpuBinner::Impl {
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
-    void fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
+    void fillBandDirect(uint32_t band, uint32_t y0, uint32_t y1, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void countRow(uint32_t row, Scratch& s, const FrameCtx& f);
     void fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1170,10 +1192,11 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 //      copies of the rects (chunk order + ascending slots = ascending id)  | barrier
 //   B  bands handed out dynamically (dearest first); a band owns its tiles. Count pass: per
 //      light O(1) on a 2D difference grid (candidates = stored + dropped, so dropped stays exact
-//      per tile) | barrier, prefix sum over the bands | fill pass, per row as planRowSweep
-//      chooses: appends, the AVX-512 row sweep, or (saturated rows) only the rows of the band
-//      that still have a non-full tile, in each only its non-full tiles (linear walk,
-//      union-find "next non-full" over full runs): saturated tiles and rows cost nothing.
+//      per tile) | barrier, prefix sum over the bands, planFill (heavy direct bands cut into
+//      pieces of rows) | fill pass, per row as planRowSweep chooses: appends, the AVX-512 row
+//      sweep, or (saturated rows) only the rows of the band that still have a non-full tile, in
+//      each only its non-full tiles (linear walk, union-find "next non-full" over full runs):
+//      saturated tiles and rows cost nothing.
 void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
                                  int chunk, uint32_t* bandCounts)
 {
@@ -1277,7 +1300,8 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     const int br0 = int(r0), br1 = int(r1) - 1;
     // Direct band (with the vector sweep): no tile can saturate, so the per-tile counts are not
     // needed: the sweep writes offsets as it goes (fillBandDirect) and the band's kept total is
-    // the sum of its rects' areas. Shown on a coarse grid first: per row and segment of
+    // the sum of its rects' areas (a row's: the widths of the rects covering it, in
+    // rowStats[].kept, where each row's lists start). Shown on a coarse grid first: per row and segment of
     // ROW_SWEEP_SEGMENT tiles, the lights overlapping it (a bound on each of its tiles'
     // candidates; a 2D difference grid of n / 16 columns). A band of more than nr * depth rects
     // has a row of more than depth (every rect covers one of its rows), so it is not tried; a
@@ -1293,6 +1317,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         int32_t* cd = s.coarseDiff.data();
         std::fill(cd, cd + 4 * cells, 0);
         uint64_t widths = 0, area = 0;
+        int64_t rowW[4][BAND_ROWS + 1] = {};   // the rects' widths per row (their lists' extent)
         for (uint32_t e = e0; e < e1; ++e) {
             const TileRect& l = bandRects[e];
             const uint32_t y0 = uint32_t(std::max(int(l.ty0), br0) - br0), y1 = uint32_t(std::min(int(l.ty1), br1) - br0);
@@ -1303,6 +1328,8 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
             c[y0 * cstride + x1 + 1] -= 1;
             c[(y1 + 1) * cstride + x0] -= 1;
             c[(y1 + 1) * cstride + x1 + 1] += 1;
+            rowW[e & 3][y0] += int64_t(w);
+            rowW[e & 3][y1 + 1] -= int64_t(w);
             widths += w;
             area += w * (y1 - y0 + 1);
         }
@@ -1317,6 +1344,10 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
             }
         }
         if (uint32_t(most) <= depth) {
+            for (uint32_t y = 0, run = 0; y < nr; ++y) {
+                run += uint32_t(rowW[0][y] + rowW[1][y] + rowW[2][y] + rowW[3][y]);
+                rowStats[r0 + y] = {run, run, false};
+            }
             lineKept[band] = area;
             bandWidths[band] = widths;
             bandDirect[band] = 1;
@@ -1372,6 +1403,31 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     }
 }
 
+// The fill pass's units, once every band's total is known: a band costs about the ids it keeps
+// plus its rects. With a few bands per thread one heavy band (a crowded horizon) would leave the
+// others idle at the end, so a direct band dearer than a share of the total is cut into pieces
+// of whole rows (each piece gathers the band's rects again: an extra pass over them).
+void CpuBinner::Impl::planFill(int threads, uint32_t rows)
+{
+    fillUnits.clear();
+    uint64_t total = 0;
+    for (uint32_t b = 0; b < bandCount; ++b) total += lineKept[b] + (bandStart[b + 1] - bandStart[b]);
+    const uint64_t share = threads > 1 && splitBandsEnabled() ? total / (2 * uint64_t(threads)) + 1 : ~uint64_t(0);
+    for (uint32_t b = 0; b < bandCount; ++b) {
+        const uint32_t r0 = b * bandRows, nr = std::min(rows, r0 + bandRows) - r0;
+        const uint64_t rects = bandStart[b + 1] - bandStart[b], cost = lineKept[b] + rects;
+        const uint32_t pieces = bandDirect[b] && cost > share ? uint32_t(std::min<uint64_t>(nr, (cost + share - 1) / share)) : 1;
+        const uint32_t per = (nr + pieces - 1) / pieces;
+        for (uint32_t y = 0; y < nr; y += per) {
+            const uint32_t y1 = std::min(nr, y + per);
+            uint64_t kept = 0;
+            for (uint32_t r = y; r < y1; ++r) kept += rowStats[r0 + r].kept;
+            fillUnits.push_back({b, y, y1, pieces == 1 ? cost : kept + rects * (y1 - y) / nr});
+        }
+    }
+    std::stable_sort(fillUnits.begin(), fillUnits.end(), [](const FillUnit& a, const FillUnit& b) { return a.cost > b.cost; });
+}
+
 // Pass 2 of a band, once every band's total is known (packLines):
 // compact offsets for its tiles (row-major from the band's start), counts and dropped counts
 // (known from the candidates: kept = min(candidates, depth)), then the ids.
@@ -1381,7 +1437,7 @@ void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, Til
     const uint32_t n = g.tilesX, depth = f.depth;
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     if (bandDirect[band]) {
-        fillBandDirect(band, s, f, out);
+        fillBandDirect(band, 0, nr, s, f, out);
         return;
     }
     compactHeaders(band, size_t(r0) * n, nr * n, depth, out);
@@ -1426,21 +1482,32 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
     }
 }
 
-// A direct band (countBand): no tile can saturate, so every row is swept and its tiles' lists
-// laid out one after the other as the sweep fills them (the layout compactHeaders would give).
-void CpuBinner::Impl::fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out)
+// Rows ya..yb-1 of a direct band (countBand): no tile can saturate, so every row is swept and its
+// tiles' lists laid out one after the other from where the row starts (the row's lists in tile
+// order as the sweep reaches them, segment by segment: any order is valid, since every consumer
+// reads them through offset / count; the same whichever pieces planFill cut the band into).
+void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Scratch& s, const FrameCtx& f,
+                                     TileLists& out)
 {
     const TileGrid& g = f.grid;
     const uint32_t n = g.tilesX;
-    const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
+    const uint32_t r0 = band * bandRows;
     const uint32_t ne = bandStart[band + 1] - bandStart[band];
     uint32_t* offset = out.offset.data() + size_t(r0) * n;
     uint32_t* count = out.count.data() + size_t(r0) * n;
-    std::fill(out.dropped.data() + size_t(r0) * n, out.dropped.data() + size_t(r1) * n, 0u);
+    std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
+    // The band's lists lie row after row (each row's extent: the widths of the rects covering it).
+    uint32_t rowPos[BAND_ROWS], rowEnd[BAND_ROWS];
     uint32_t pos = uint32_t(lineOffset[band]);
+    for (uint32_t y = 0; y < yb; ++y) {
+        rowPos[y] = pos;
+        rowEnd[y] = pos += uint32_t(rowStats[r0 + y].kept);
+    }
     if (ne == 0) {
-        std::fill(offset, offset + size_t(nr) * n, pos);
-        std::fill(count, count + size_t(nr) * n, 0u);
+        for (uint32_t y = ya; y < yb; ++y) {
+            std::fill(offset + size_t(y) * n, offset + size_t(y + 1) * n, rowPos[y]);
+            std::fill(count + size_t(y) * n, count + size_t(y + 1) * n, 0u);
+        }
         return;
     }
     bandSweepInput(s, bandRects.data() + bandStart[band], ne);
@@ -1451,7 +1518,7 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& 
     // gathers its rects once and its tiles test only those. A rect of w tiles overlaps about
     // (w + S - 1) / S segments of S tiles.
     auto steps = [](uint64_t lights) { return (lights + ROW_SWEEP_LANES - 1) / ROW_SWEEP_LANES; };
-    const uint64_t tiles = uint64_t(nr) * n;
+    const uint64_t tiles = uint64_t(yb - ya) * n;
     uint32_t segment = n;
     uint64_t best = 5 * tiles * steps(ne);
     for (uint32_t w = 4; w <= 64 && w < n; w *= 2) {
@@ -1461,12 +1528,14 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, Scratch& s, const FrameCtx& 
         if (cost < best) best = cost, segment = w;
     }
 #if defined(TL_ROW_SWEEP_AVX512)
-    pos = sweepBandDirectAvx512(s, ne, r0, nr, n, f.depth, segment, offset, count, out.indices.data(), pos);
+    const uint32_t nr = std::min(g.tilesY, r0 + bandRows) - r0;
+    sweepBandDirectAvx512(s, ne, r0, ya, yb, ya > 0 || yb < nr, n, f.depth, segment, offset, count,
+                          out.indices.data(), rowPos);
 #else
     assert(false && "direct bands need the vector sweep");
 #endif
-    assert(pos == lineOffset[band] + lineKept[band]);
-    (void)pos;
+    for (uint32_t y = ya; y < yb; ++y) assert(rowPos[y] == rowEnd[y]);
+    (void)rowEnd;
 }
 
 // Some tile of the band saturates: lights in ascending id, each written into the tiles of its
@@ -1579,10 +1648,14 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         barrier();
         if (tid == 0) {
             packLines(bands, out);   // bands one after the other, tiles row-major inside
-            orderBands([&](uint32_t b) { return lineKept[b] + (bandStart[b + 1] - bandStart[b]); });
+            planFill(threads, rows);
         }
         barrier();
-        for (uint32_t b; (b = nextFill.fetch_add(1, std::memory_order_relaxed)) < bandCount;) fillBand(bandOrder[b], sc, f, out);
+        for (uint32_t u; (u = nextFill.fetch_add(1, std::memory_order_relaxed)) < fillUnits.size();) {
+            const FillUnit& w = fillUnits[u];
+            if (bandDirect[w.band]) fillBandDirect(w.band, w.y0, w.y1, sc, f, out);
+            else fillBand(w.band, sc, f, out);
+        }
     };
     if (threads > 1) pool->run(region);
     else region(0);

@@ -38,7 +38,9 @@
 //           segment after compressing out that segment's lights. A band none of whose rows
 //           has more than `depth` lights ("direct": no tile can saturate) skips the per-tile
 //           counts: its kept total is the sum of its rects' areas, and the sweep lays its tiles'
-//           lists one after the other (segment by segment), writing offsets as it goes.
+//           lists one after the other from each row's start (the widths of the rects covering
+//           the rows above), writing offsets as it goes; a heavy direct band is filled in
+//           pieces of rows by several threads (TILELAB_CPU_SPLIT_BANDS=0: whole bands).
 //           Same lists either way (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn it off).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           pool of `threads` (the caller is thread 0), one parallel region per frame:

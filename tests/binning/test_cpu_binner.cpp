@@ -200,7 +200,7 @@ TEST(CpuBinnerPolicies, TileDepthOneKeepsLowestId)
 
 // Both layouts: fixed (offset = tile * depth: the thesis loop) and compact (the fast variant's
 // Drop paths, rows and plain rects: lists tile after tile, or, in a plain-rects band no tile of
-// which can saturate, segment by segment). Either way each tile's range lies inside the buffer,
+// which can saturate, row by row from each row's start). Either way each tile's range lies inside the buffer,
 // ranges do not overlap, and no slot outside them is written. Depth 6 saturates most bands,
 // depth 200 none (with the AVX-512 sweep: the direct bands).
 TEST(CpuBinnerPolicies, DropKeepsFirstDepthAndNeverWritesPastIt)
