@@ -1357,7 +1357,10 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     growTo(s.bandDiff, size_t(nr + 1) * stride);
     int32_t* diff = s.bandDiff.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
-    int32_t rowDiff[BAND_ROWS + 1] = {};   // lights per row of the band
+    // Lights per row of the band, in four interleaved copies as above: every rect updates one of
+    // a handful of rows, and one copy would chain the updates through memory (the grid's cells
+    // differ from rect to rect; a second copy of it measured slower).
+    int32_t rowDiff[4][BAND_ROWS + 1] = {};
     uint64_t widths = 0;
     for (uint32_t e = e0; e < e1; ++e) {
         const TileRect& l = bandRects[e];
@@ -1367,11 +1370,12 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         diff[y0 * stride + x1 + 1] -= 1;
         diff[(y1 + 1) * stride + x0] -= 1;
         diff[(y1 + 1) * stride + x1 + 1] += 1;
-        ++rowDiff[y0];
-        --rowDiff[y1 + 1];
+        ++rowDiff[e & 3][y0];
+        --rowDiff[e & 3][y1 + 1];
         widths += x1 - x0 + 1;
     }
-    for (uint32_t y = 0, run = 0; y < nr; ++y) rowLights[r0 + y] = run += uint32_t(rowDiff[y]);
+    for (uint32_t y = 0, run = 0; y < nr; ++y)
+        rowLights[r0 + y] = run += uint32_t(rowDiff[0][y] + rowDiff[1][y] + rowDiff[2][y] + rowDiff[3][y]);
     // Prefix sums along each row (the serial part: one add per tile), then down the band
     // (vectorizable, with the per-row statistics).
     uint64_t kept = 0;
