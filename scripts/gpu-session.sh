@@ -19,6 +19,7 @@
 #      (gpu_tiling_fine_ms) at 16k-1M lights, a 1M clustered
 #      screenshot, the CPU binning benchmark (the AVX-512 row sweep on the machine's cores)
 #   7: stage 6 without the CPU benchmark (a short call), the screenshot at 1920x1080
+#   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -45,6 +46,18 @@ bench_binning() {   # bench_binning CAP_S: issue 3's goal cases on this machine'
     --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
     --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
   echo "bench_binning: rc=$?" >> "$OUT/log.txt"
+  pack
+}
+bench_split() {   # bench_split CAP_S: session 8's row pieces of heavy bands on and off, alternated 3 times
+  local t0=$SECONDS
+  for r in 1 2 3; do
+    for split in 1 0; do
+      TILELAB_CPU_SPLIT_BANDS=$split timeout $(( $1 / 6 )) gpurun/bench_binning \
+        --benchmark_filter='fast/sphere/drop/S16/L(2000|100000)(/T[0-9]+)?/real' --benchmark_min_time=0.1 \
+        2>&1 | sed "s/^/split=$split round=$r /" >> "$OUT/bench_split.txt"
+    done
+  done
+  echo "bench_split: $((SECONDS - t0)) s" >> "$OUT/log.txt"
   pack
 }
 case "$STAGE" in
@@ -116,6 +129,11 @@ case "$STAGE" in
       --frames 6 --screenshot "$OUT/clustered-1m-r0.2.png" --timings "$OUT/clustered-1m-r0.2.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
     bench_binning 90
+    bench_split 60
+    ;;
+  8)   # the CPU binning only (a short call, < 150 s): the goal cases and thread scaling, split on / off
+    bench_binning 80
+    bench_split 60
     ;;
   7)   # stage 6 without the CPU benchmark, for a short call (< 200 s)
     sweep 80 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \

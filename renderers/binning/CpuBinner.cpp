@@ -744,8 +744,10 @@ __attribute__((target("avx512f,popcnt"))) void sweepBandDirectAvx512(Scratch& s,
                 mr += uint32_t(__builtin_popcount(in));
             }
             padSweep(rid, rx0, rx1, mr);
+            uint32_t pos = rowPos[y];   // (in a register across the tiles, not through memory)
             sweepTilesAvx512<false, true>(seg, end, int32_t(r0 + y), rid, rx0, rx1, nullptr, nullptr, mr, depth,
-                                          offset + size_t(y) * n, count + size_t(y) * n, idx, rowPos[y]);
+                                          offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
+            rowPos[y] = pos;
         }
     }
 }

@@ -143,8 +143,11 @@ int main(int argc, char** argv)
             add({k, fast, sphere, true, OverflowPolicy::Importance, 16, lights, 0});
             add({k, fast, sphere, true, OverflowPolicy::Unbounded, 16, lights, 0});
             for (int threads : {1, 2}) add({k, fast, sphere, true, drop, 16, lights, threads});
-            // The goals' configuration (plain rects, as the thesis): thread scaling of the fast path.
-            for (int threads : {1, 2}) add({k, fast, sphere, false, drop, 16, lights, threads});
+            // The goals' configuration (plain rects, as the thesis): thread scaling of the fast path
+            // (4 and 8 threads where the machine has the cores).
+            for (int threads : {1, 2, 4, 8})
+                if (threads <= 2 || unsigned(threads) <= std::thread::hardware_concurrency())
+                    add({k, fast, sphere, false, drop, 16, lights, threads});
         }
         add({k, fast, sphere, true, drop, 16, 256, 1});  // pool dispatch cost: compare with T2
         add({k, fast, sphere, true, drop, 16, 256, 2});
