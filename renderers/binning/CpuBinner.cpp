@@ -31,6 +31,10 @@ constexpr std::array<std::string_view, 2> VARIANT_NAMES = {"thesis", "fast"};
 // Below this many lights the fast variant runs on the calling thread only: waking the pool
 // costs more than binning them.
 constexpr size_t PARALLEL_MIN_LIGHTS = 256;
+// Fast Drop on plain rects: chunks of the bounds pass, one per thread at least, at most four,
+// of this many lights or more.
+constexpr size_t CHUNK_LIGHTS = 1024;
+constexpr uint32_t CHUNKS_PER_THREAD = 4;
 // Fast Drop on plain rects: tile rows per band (a band's hot list lines stay in L1/L2).
 constexpr uint32_t BAND_SHIFT = 2, BAND_ROWS = 1u << BAND_SHIFT;
 constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
@@ -69,34 +73,34 @@ std::span<const std::string_view> cpuTilerVariantNames() { return VARIANT_NAMES;
 // ---- 1 Worker pool ----------------------------------------------------------------------
 // `size` participants: the caller is participant 0, size-1 threads live as long as the pool.
 // run(fn) calls fn(tid) on every participant and returns when all are done; barrier() inside.
+// runOpen(fn) calls fn(0) on the caller at once and fn(tid) on each worker that wakes while
+// the caller is still inside fn; it returns once the caller's fn has returned and no worker is
+// inside fn any more. fn must therefore not count on any worker: its work is claimed from
+// shared counters (see Phases), never split by tid. A worker asleep on the futex takes tens of
+// microseconds to wake (on the 2-core VM of docs/RESULTS.md about 60 us), longer than the
+// whole frame's binning at a few thousand lights: with run() every frame would wait for it.
+//   State word: bits 0-7 workers inside the current job, bit 8 the job open to them, bits 9-31
+//   the job's generation (a worker enters each generation at most once).
 class WorkerPool {
 public:
     explicit WorkerPool(int size) : mSize(size)
     {
+        assert(size >= 1 && size <= int(COUNT_MASK));
         for (int t = 1; t < size; ++t) mThreads.emplace_back([this, t] { workerLoop(t); });
     }
     ~WorkerPool()
     {
         mStop.store(true, std::memory_order_release);
-        mGeneration.fetch_add(1, std::memory_order_acq_rel);
-        mGeneration.notify_all();
+        mState.fetch_add(1u << GEN_SHIFT, std::memory_order_acq_rel);
+        mState.notify_all();
         for (std::thread& t : mThreads) t.join();
     }
     int size() const { return mSize; }
 
-    template <class F> void run(F& fn)
-    {
-        mFn = [](void* ctx, int tid) { (*static_cast<F*>(ctx))(tid); };
-        mCtx = &fn;
-        mDone.store(0, std::memory_order_relaxed);
-        mGeneration.fetch_add(1, std::memory_order_acq_rel);
-        mGeneration.notify_all();
-        mFn(mCtx, 0);
-        const uint32_t workers = uint32_t(mSize - 1);
-        for (uint32_t d; (d = mDone.load(std::memory_order_acquire)) != workers;) waitWhileEqual(mDone, d);
-    }
+    template <class F> void run(F& fn) { dispatch(fn, true); }
+    template <class F> void runOpen(F& fn) { dispatch(fn, false); }
 
-    void barrier()
+    void barrier()   // (run() only: every participant takes part)
     {
         if (mSize == 1) return;
         const uint32_t gen = mBarrierGen.load(std::memory_order_acquire);
@@ -110,16 +114,51 @@ public:
     }
 
 private:
+    static constexpr uint32_t COUNT_MASK = 0xffu, OPEN = 0x100u, GEN_SHIFT = 9;
+
+    template <class F> void dispatch(F& fn, bool everyone)
+    {
+        mFn = [](void* ctx, int tid) { (*static_cast<F*>(ctx))(tid); };
+        mCtx = &fn;
+        mEntered.store(0, std::memory_order_relaxed);
+        mGen = (mGen + 1) & (~0u >> GEN_SHIFT);
+        if (mGen == 0) mGen = 1;   // (0: the generation a new worker has "seen")
+        mState.store(mGen << GEN_SHIFT | OPEN, std::memory_order_release);
+        mState.notify_all();
+        mFn(mCtx, 0);
+        const uint32_t workers = uint32_t(mSize - 1);
+        if (everyone)
+            for (uint32_t e; (e = mEntered.load(std::memory_order_acquire)) != workers;) waitWhileEqual(mEntered, e);
+        uint32_t st = mState.fetch_and(~OPEN, std::memory_order_acq_rel) & ~OPEN;   // no one enters now
+        while ((st & COUNT_MASK) != 0) {
+            waitWhileEqual(mState, st);
+            st = mState.load(std::memory_order_acquire);
+        }
+    }
+
     void workerLoop(int tid)
     {
-        uint32_t seen = 0;
+        uint32_t last = 0;   // the last generation this worker entered or found closed
         for (;;) {
-            waitWhileEqual(mGeneration, seen);
-            seen = mGeneration.load(std::memory_order_acquire);
+            uint32_t st = mState.load(std::memory_order_acquire);
             if (mStop.load(std::memory_order_acquire)) return;
+            const uint32_t gen = st >> GEN_SHIFT;
+            if (gen == last) {
+                waitWhileEqual(mState, st);
+                continue;
+            }
+            if (!(st & OPEN)) {   // done before this worker woke
+                last = gen;
+                continue;
+            }
+            if (!mState.compare_exchange_weak(st, st + 1, std::memory_order_acq_rel, std::memory_order_acquire))
+                continue;
+            last = gen;
+            mEntered.fetch_add(1, std::memory_order_acq_rel);
+            mEntered.notify_all();
             mFn(mCtx, tid);
-            mDone.fetch_add(1, std::memory_order_acq_rel);
-            mDone.notify_all();
+            mState.fetch_sub(1, std::memory_order_acq_rel);
+            mState.notify_all();
         }
     }
 
@@ -127,11 +166,61 @@ private:
     std::vector<std::thread> mThreads;
     void (*mFn)(void*, int) = nullptr;
     void* mCtx = nullptr;
-    std::atomic<uint32_t> mGeneration{0};
-    std::atomic<uint32_t> mDone{0};
+    uint32_t mGen = 0;   // (the caller's)
+    std::atomic<uint32_t> mState{0};
+    std::atomic<uint32_t> mEntered{0};
     std::atomic<bool> mStop{false};
     std::atomic<uint32_t> mBarrierCount{0};
     std::atomic<uint32_t> mBarrierGen{0};
+};
+
+// The phases of a runOpen region, each a set of tasks claimed from a counter by whoever is
+// there (the caller alone, until a worker wakes). The thread that completes a phase's last task
+// runs the step between it and the next phase (`between`), then opens the next; a thread
+// reaching a phase waits until it is open, and only then asks how many tasks it has (`tasks()`:
+// a step may have just decided it). reset() once per region, before it starts.
+class Phases {
+public:
+    static constexpr uint32_t MAX = 4;
+    void reset()
+    {
+        mOpen.store(0, std::memory_order_relaxed);
+        for (Counters& c : mPhase) c.claimed.store(0, std::memory_order_relaxed), c.done.store(0, std::memory_order_relaxed);
+    }
+    void waitOpen(uint32_t phase) const
+    {
+        for (uint32_t o; (o = mOpen.load(std::memory_order_acquire)) < phase;) waitWhileEqual(mOpen, o);
+    }
+    template <class Count, class Task, class Between>
+    void run(uint32_t phase, Count&& taskCount, Task&& task, Between&& between)
+    {
+        assert(phase < MAX);
+        waitOpen(phase);
+        const uint32_t tasks = taskCount();
+        Counters& c = mPhase[phase];
+        if (tasks == 0) {   // the first thread here takes the step
+            if (c.claimed.fetch_add(1, std::memory_order_relaxed) == 0) open(phase, between);
+            return;
+        }
+        // (the tasks a thread did are counted once it finds none left: one more atomic per
+        // thread and phase, not per task; whoever brings the count to `tasks` takes the step)
+        uint32_t mine = 0;
+        for (uint32_t t; (t = c.claimed.fetch_add(1, std::memory_order_relaxed)) < tasks; ++mine) task(t);
+        if (mine && c.done.fetch_add(mine, std::memory_order_acq_rel) + mine == tasks) open(phase, between);
+    }
+
+private:
+    template <class Between> void open(uint32_t phase, Between& between)
+    {
+        between();
+        mOpen.store(phase + 1, std::memory_order_release);
+        mOpen.notify_all();
+    }
+    struct alignas(64) Counters {   // (a line each: threads claiming do not disturb those waiting)
+        std::atomic<uint32_t> claimed{0}, done{0};
+    };
+    alignas(64) std::atomic<uint32_t> mOpen{0};
+    std::array<Counters, MAX> mPhase{};
 };
 
 namespace {
@@ -867,6 +956,7 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
     std::atomic<uint32_t> nextFill{0};
+    Phases phases;                           // binFastRects
     std::vector<Scratch> scratch;            // one per thread
     std::atomic<uint32_t> nextRow{0};
     // thesis
@@ -905,7 +995,7 @@ struct CpuBinner::Impl {
     void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
-    void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, int chunk,
+    void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, uint32_t chunk, Scratch& s,
                     uint32_t* bandCounts);
     void prepareLines(uint32_t lines, uint32_t tiles);
     void packLines(uint32_t lines, TileLists& out);
@@ -1200,7 +1290,7 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 //      each only its non-full tiles (linear walk, union-find "next non-full" over full runs):
 //      saturated tiles and rows cost nothing.
 void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
-                                 int chunk, uint32_t* bandCounts)
+                                 uint32_t chunk, Scratch& s, uint32_t* bandCounts)
 {
     const TileGrid& g = f.grid;
     TileRect* dst = rects.data();
@@ -1277,7 +1367,7 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     // interleaved copies (consecutive lights mostly hit the same bands, and one array would
     // chain every update through memory), then one prefix sum.
     const uint32_t bands = bandCount, stride = bands + 1;
-    std::vector<uint32_t>& hist = scratch[size_t(chunk)].bandHist;
+    std::vector<uint32_t>& hist = s.bandHist;
     growTo(hist, size_t(4) * stride);
     std::fill(hist.begin(), hist.begin() + 4 * stride, 0u);
     for (size_t e = i0; e < slot; ++e) {
@@ -1605,11 +1695,14 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     const uint32_t rows = f.grid.tilesY;
     bandRows = BAND_ROWS;
     bandCount = (rows + bandRows - 1) / bandRows;
+    // Chunks of lights (bounds, then their rects into the band lists): a few per thread, so that
+    // a worker that wakes late still finds some, and whoever is there takes them.
+    const uint32_t chunks = uint32_t(std::clamp<size_t>(count / CHUNK_LIGHTS, size_t(threads), size_t(CHUNKS_PER_THREAD) * threads));
     growTo(rects, count);
-    growTo(chunkEnd, threads);
-    growTo(chunkVisible, threads);
-    growTo(rowCount, size_t(threads) * bandCount);
-    growTo(rowCursor, size_t(threads) * bandCount);
+    growTo(chunkEnd, chunks);
+    growTo(chunkVisible, chunks);
+    growTo(rowCount, size_t(chunks) * bandCount);
+    growTo(rowCursor, size_t(chunks) * bandCount);
     growTo(bandStart, bandCount + 1);
     prepareLines(bandCount, f.grid.tileCount());
     growTo(rowLights, rows);
@@ -1617,22 +1710,22 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(bandDirect, bandCount);
     growTo(bandWidths, bandCount);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
-    nextRow.store(0, std::memory_order_relaxed);
-    nextFill.store(0, std::memory_order_relaxed);
+    phases.reset();
     const uint32_t bands = bandCount;
+    auto chunkBegin = [&](uint32_t c) { return count * c / chunks; };
+    // Four phases, each a set of tasks; the thread that finishes a phase's last task runs the
+    // step between it and the next phase, then opens the next one (Phases::run).
     auto region = [&](int tid) {
-        auto barrier = [&] { if (threads > 1) pool->barrier(); };
-        const size_t i0 = count * size_t(tid) / size_t(threads), i1 = count * size_t(tid + 1) / size_t(threads);
-        // Band lists (counting sort; chunk order + ascending slots = ascending light id).
-        uint32_t* bc = rowCount.data() + size_t(tid) * bands;
-        std::fill(bc, bc + bands, 0u);
-        rectsChunk(lights, i0, i1, f, tid, bc);
-        barrier();
-        if (tid == 0) {
+        Scratch& sc = scratch[tid];
+        // 0: bounds and rects per chunk, each chunk's rects per band (counting sort: chunk
+        //    order + ascending slots = ascending light id) | band starts, each chunk's cursors
+        phases.run(0, [&] { return chunks; }, [&](uint32_t c) {
+            rectsChunk(lights, chunkBegin(c), chunkBegin(c + 1), f, c, sc, rowCount.data() + size_t(c) * bands);
+        }, [&] {
             uint32_t pos = 0;
             for (uint32_t b = 0; b < bands; ++b) {
                 bandStart[b] = pos;
-                for (int c = 0; c < threads; ++c) {
+                for (uint32_t c = 0; c < chunks; ++c) {
                     rowCursor[size_t(c) * bands + b] = pos;
                     pos += rowCount[size_t(c) * bands + b];
                 }
@@ -1640,33 +1733,32 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
             bandStart[bands] = pos;
             growTo(bandRects, pos);
             orderBands([&](uint32_t b) { return uint64_t(bandStart[b + 1] - bandStart[b]); });
-        }
-        barrier();
-        uint32_t* cur = rowCursor.data() + size_t(tid) * bands;
-        for (size_t e = i0; e < chunkEnd[tid]; ++e)
-            for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
-                bandRects[cur[b]++] = rects[e];
-        barrier();
-        Scratch& sc = scratch[tid];
-        // Bands handed out dearest first (by their rects, then by the ids they keep): with a
-        // handful of bands per thread, the order decides how evenly the threads finish.
-        for (uint32_t b; (b = nextRow.fetch_add(1, std::memory_order_relaxed)) < bandCount;) countBand(bandOrder[b], sc, f);
-        barrier();
-        if (tid == 0) {
+        });
+        // 1: the chunks' rects copied into the band lists
+        phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
+            uint32_t* cur = rowCursor.data() + size_t(c) * bands;
+            for (size_t e = chunkBegin(c); e < chunkEnd[c]; ++e)
+                for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
+                    bandRects[cur[b]++] = rects[e];
+        }, [] {});
+        // 2: per band, the counts (dearest bands first: with a handful of bands per thread, the
+        //    order decides how evenly the threads finish) | each band's start, the fill's units
+        phases.run(2, [&] { return bands; }, [&](uint32_t k) { countBand(bandOrder[k], sc, f); }, [&] {
             packLines(bands, out);   // bands one after the other, tiles row-major inside
             planFill(threads, rows);
-        }
-        barrier();
-        for (uint32_t u; (u = nextFill.fetch_add(1, std::memory_order_relaxed)) < fillUnits.size();) {
+        });
+        // 3: the lists
+        phases.run(3, [&] { return uint32_t(fillUnits.size()); }, [&](uint32_t u) {
             const FillUnit& w = fillUnits[u];
             if (bandDirect[w.band]) fillBandDirect(w.band, w.y0, w.y1, sc, f, out);
             else fillBand(w.band, sc, f, out);
-        }
+        }, [] {});
+        if (tid == 0) phases.waitOpen(4);   // (the caller returns with every list written)
     };
-    if (threads > 1) pool->run(region);
+    if (threads > 1) pool->runOpen(region);
     else region(0);
     uint32_t visible = 0;
-    for (int c = 0; c < threads; ++c) visible += chunkVisible[c];
+    for (uint32_t c = 0; c < chunks; ++c) visible += chunkVisible[c];
     out.visibleLights = visible;
 }
 

@@ -21,7 +21,10 @@
 //           beyond the near plane a closed form (one sqrt per axis, SphereSoa.h; the fast
 //           variant runs it 4 lights per SSE op, or 16 per AVX-512 step with the rects
 //           emitted by compressed stores), else the exact near-clipped projection.
-//   Fast, Drop, plain rects (refineRows off or a corner method): lights in chunks per thread
+//   Fast, Drop, plain rects (refineRows off or a corner method): four phases of tasks that
+//           whoever is there claims -- the caller alone until a worker wakes (a sleeping worker
+//           takes tens of microseconds to, as long as a whole frame's binning at a few thousand
+//           lights: the caller never waits for one to arrive). Lights in chunks, 1-4 per thread
 //           (bounds, compacted tile rects, band lists of 4 tile rows), then bands handed out
 //           dynamically, twice: first per light O(1) on a 2D difference grid (exact candidate and
 //           dropped counts, the band's kept total); after a prefix sum over the bands, each band

@@ -7,8 +7,14 @@
 // Counters: items_per_second = lights binned per second; inserts = light-tile pairs handled
 // (stored + dropped) per second; refs_per_tile, visible, saturated = per-frame values.
 // Real time is reported (the fast variant runs on several threads).
+// goal/<scene>/S16/L<lights>: issue 3's speed-up, measured paired: every iteration bins the same
+// frame with the thesis loop and with the fast variant (all cores), in alternating order, each
+// timed on its own; counters thesis_us / fast_us (means) and speedup = their ratio. On a machine
+// whose speed drifts (a VM: up to 1.5x within minutes) this ratio is steadier than two separate
+// cases' times, which are measured minutes apart.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <map>
 #include <random>
 #include <string>
@@ -113,6 +119,49 @@ void add(const Case& c)
     benchmark::RegisterBenchmark(caseName(c).c_str(), runCase, c)->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
 
+void runGoal(benchmark::State& state, SceneKind kind, uint32_t count)
+{
+    const BenchScene& s = scene(kind, count);
+    const TileGrid grid = TileGrid::make(1920, 1080, 16);
+    CpuBinner thesis, fast;
+    BinningOptions o;
+    o.bounds = BoundsMethod::Sphere;
+    o.refineRows = false;
+    o.overflow = OverflowPolicy::Drop;
+    o.tileDepth = s.depth;
+    o.variant = CpuTilerVariant::Thesis;
+    thesis.setOptions(o);
+    o.variant = CpuTilerVariant::Fast;
+    fast.setOptions(o);
+    TileLists a, b;
+    thesis.bin(s.lights, s.view, s.proj, grid, a);
+    fast.bin(s.lights, s.view, s.proj, grid, b);
+    using Clock = std::chrono::steady_clock;
+    double thesisS = 0, fastS = 0;
+    bool thesisFirst = true;
+    for (auto _ : state) {
+        auto run = [&](CpuBinner& binner, TileLists& lists, double& sum) {
+            const Clock::time_point t0 = Clock::now();
+            binner.bin(s.lights, s.view, s.proj, grid, lists);
+            benchmark::DoNotOptimize(lists.count.data());
+            benchmark::ClobberMemory();
+            const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+            sum += dt;
+            return dt;
+        };
+        double dt = 0;
+        if (thesisFirst) dt = run(thesis, a, thesisS) + run(fast, b, fastS);
+        else dt = run(fast, b, fastS) + run(thesis, a, thesisS);
+        thesisFirst = !thesisFirst;
+        state.SetIterationTime(dt);
+    }
+    if (a.totalRefs() != b.totalRefs() || a.droppedRefs() != b.droppedRefs()) state.SkipWithError("the variants' lists differ");
+    const double n = double(state.iterations());
+    state.counters["thesis_us"] = thesisS / n * 1e6;
+    state.counters["fast_us"] = fastS / n * 1e6;
+    state.counters["speedup"] = fastS > 0 ? thesisS / fastS : 0.0;
+}
+
 // Cost of starting and joining one std::jthread: what a thread-per-call design would pay.
 void jthreadSpawnJoin(benchmark::State& state)
 {
@@ -152,6 +201,12 @@ int main(int argc, char** argv)
         add({k, fast, sphere, true, drop, 16, 256, 1});  // pool dispatch cost: compare with T2
         add({k, fast, sphere, true, drop, 16, 256, 2});
     }
+    for (SceneKind k : {SceneKind::Courtyard, SceneKind::Landscape})
+        for (uint32_t lights : {2000u, 100000u}) {
+            const std::string name = std::string("goal/") + (k == SceneKind::Courtyard ? "courtyard" : "landscape") +
+                                     "/S16/L" + std::to_string(lights);
+            benchmark::RegisterBenchmark(name.c_str(), runGoal, k, lights)->UseManualTime()->Unit(benchmark::kMicrosecond);
+        }
     benchmark::RegisterBenchmark("thread/jthread_spawn_join", jthreadSpawnJoin)->Unit(benchmark::kMicrosecond);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -2,9 +2,11 @@
 // variants and determinism.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <numeric>
 #include <set>
+#include <thread>
 
 #include "BinningTestUtil.h"
 #include "CpuBinner.h"
@@ -379,6 +381,27 @@ TEST(CpuBinnerDeterminism, FastIdenticalAcrossThreadCounts)
                 ASSERT_TRUE(test::sameLists(first, l)) << toString(p) << " threads " << threads;
             }
         }
+    }
+}
+
+// One binner, one pool, frames alternating between the plain-rects path (its region open to
+// workers that wake late: WorkerPool::runOpen) and the row path (every worker takes part: run),
+// some after a pause long enough for the workers to fall asleep on the futex, so late workers
+// meet finished and newer frames. Every frame's lists must still equal a single-thread binner's.
+TEST(CpuBinnerPool, LateWorkersAndMixedRegions)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const Scene s = test::randomScene(901, g, 3000);
+    const TileLists refRects = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, 16, false, 1));
+    const TileLists refRows = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, 16, true, 1));
+    CpuBinner b;
+    TileLists l;
+    for (int frame = 0; frame < 120; ++frame) {
+        const bool rows = frame % 3 == 2;
+        b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, 16, rows, 3));
+        if (frame % 7 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        b.bin(s.lights, s.view, s.proj, g, l);
+        ASSERT_TRUE(test::sameLists(rows ? refRows : refRects, l)) << "frame " << frame;
     }
 }
 
