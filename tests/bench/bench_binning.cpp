@@ -12,6 +12,9 @@
 // timed on its own; counters thesis_us / fast_us (means) and speedup = their ratio. On a machine
 // whose speed drifts (a VM: up to 1.5x within minutes) this ratio is steadier than two separate
 // cases' times, which are measured minutes apart.
+// paced/<scene>/<variant>/S16/L<lights>[/T<threads>]: one bin() per "frame", the calling thread
+// busy for 2 ms in between (the rest of a frame), so the pool's workers have gone to sleep when
+// it starts, as in the app; the time of bin() alone. Back-to-back cases find them still spinning.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -162,6 +165,33 @@ void runGoal(benchmark::State& state, SceneKind kind, uint32_t count)
     state.counters["speedup"] = fastS > 0 ? thesisS / fastS : 0.0;
 }
 
+void runPaced(benchmark::State& state, SceneKind kind, CpuTilerVariant variant, uint32_t count, int threads)
+{
+    const BenchScene& s = scene(kind, count);
+    const TileGrid grid = TileGrid::make(1920, 1080, 16);
+    CpuBinner binner;
+    BinningOptions o;
+    o.bounds = BoundsMethod::Sphere;
+    o.refineRows = false;
+    o.overflow = OverflowPolicy::Drop;
+    o.tileDepth = s.depth;
+    o.variant = variant;
+    o.threads = threads;
+    binner.setOptions(o);
+    TileLists lists;
+    binner.bin(s.lights, s.view, s.proj, grid, lists);
+    using Clock = std::chrono::steady_clock;
+    for (auto _ : state) {
+        for (const Clock::time_point until = Clock::now() + std::chrono::milliseconds(2); Clock::now() < until;) {
+        }
+        const Clock::time_point t0 = Clock::now();
+        binner.bin(s.lights, s.view, s.proj, grid, lists);
+        benchmark::DoNotOptimize(lists.count.data());
+        benchmark::ClobberMemory();
+        state.SetIterationTime(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+}
+
 // Cost of starting and joining one std::jthread: what a thread-per-call design would pay.
 void jthreadSpawnJoin(benchmark::State& state)
 {
@@ -207,6 +237,15 @@ int main(int argc, char** argv)
                                      "/S16/L" + std::to_string(lights);
             benchmark::RegisterBenchmark(name.c_str(), runGoal, k, lights)->UseManualTime()->Unit(benchmark::kMicrosecond);
         }
+    for (SceneKind k : {SceneKind::Courtyard, SceneKind::Landscape}) {
+        const std::string sc = k == SceneKind::Courtyard ? "courtyard" : "landscape";
+        benchmark::RegisterBenchmark(("paced/" + sc + "/thesis/S16/L2000").c_str(), runPaced, k, thesis, 2000u, 0)
+            ->UseManualTime()->Unit(benchmark::kMicrosecond);
+        for (int threads : {0, 1}) {
+            const std::string name = "paced/" + sc + "/fast/S16/L2000" + (threads ? "/T1" : "");
+            benchmark::RegisterBenchmark(name.c_str(), runPaced, k, fast, 2000u, threads)->UseManualTime()->Unit(benchmark::kMicrosecond);
+        }
+    }
     benchmark::RegisterBenchmark("thread/jthread_spawn_join", jthreadSpawnJoin)->Unit(benchmark::kMicrosecond);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
