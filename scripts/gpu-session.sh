@@ -42,7 +42,7 @@ sweep() {   # sweep CAP_S NAME FILE [extra args]
   pack
 }
 bench_binning() {   # bench_binning CAP_S: issue 3's goal cases on this machine's cores, thread scaling
-  timeout "$1" gpurun/bench_binning --benchmark_filter='((thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real|goal/)' \
+  timeout "$1" gpurun/bench_binning --benchmark_filter='((thesis|fast)/sphere/drop/S16/L(2000|100000)(/T.*)?/real|goal/|paced/)' \
     --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
     --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
   echo "bench_binning: rc=$?" >> "$OUT/log.txt"
