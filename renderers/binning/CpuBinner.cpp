@@ -1277,18 +1277,21 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
     }
 }
 
-// Fast, Drop policy on plain rects (refineRows off, or not the sphere method):
-//   A  lights in `threads` equal chunks: cull + bounds (sphere: 4 lights per SIMD op, closed
-//      form, SphereSoa.h), tile rects stored compacted from the chunk's first light; per-chunk
-//      count of rects per band of BAND_ROWS tile rows  | barrier, prefix sums | band lists:
-//      copies of the rects (chunk order + ascending slots = ascending id)  | barrier
-//   B  bands handed out dynamically (dearest first); a band owns its tiles. Count pass: per
-//      light O(1) on a 2D difference grid (candidates = stored + dropped, so dropped stays exact
-//      per tile) | barrier, prefix sum over the bands, planFill (heavy direct bands cut into
-//      pieces of rows) | fill pass, per row as planRowSweep chooses: appends, the AVX-512 row
-//      sweep, or (saturated rows) only the rows of the band that still have a non-full tile, in
-//      each only its non-full tiles (linear walk, union-find "next non-full" over full runs):
-//      saturated tiles and rows cost nothing.
+// Fast, Drop policy on plain rects (refineRows off, or not the sphere method), in the phases of
+// binFastRects (tasks claimed by whichever threads are there, steps between phases):
+//   0  per chunk of lights (1-4 per thread): cull + bounds (sphere: 4 or 16 lights per SIMD op,
+//      closed form, SphereSoa.h), tile rects stored compacted from the chunk's first light,
+//      the chunk's count of rects per band of BAND_ROWS tile rows  | prefix sums
+//   1  per chunk: its rects copied into the band lists (chunk order + ascending slots =
+//      ascending id)
+//   2  per band (dearest first; a band owns its tiles): per light O(1) on a 2D difference grid
+//      (candidates = stored + dropped, so dropped stays exact per tile), or the coarse check
+//      that makes it a direct band  | prefix sum over the bands, planFill (heavy direct bands
+//      cut into pieces of rows)
+//   3  per fill unit, per row as planRowSweep chooses: appends, the AVX-512 row sweep, or
+//      (saturated rows) only the rows of the band that still have a non-full tile, in each only
+//      its non-full tiles (linear walk, union-find "next non-full" over full runs): saturated
+//      tiles and rows cost nothing.
 void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
                                  uint32_t chunk, Scratch& s, uint32_t* bandCounts)
 {
