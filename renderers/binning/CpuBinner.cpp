@@ -72,13 +72,13 @@ std::span<const std::string_view> cpuTilerVariantNames() { return VARIANT_NAMES;
 
 // ---- 1 Worker pool ----------------------------------------------------------------------
 // `size` participants: the caller is participant 0, size-1 threads live as long as the pool.
-// run(fn) calls fn(tid) on every participant and returns when all are done; barrier() inside.
 // runOpen(fn) calls fn(0) on the caller at once and fn(tid) on each worker that wakes while
 // the caller is still inside fn; it returns once the caller's fn has returned and no worker is
 // inside fn any more. fn must therefore not count on any worker: its work is claimed from
-// shared counters (see Phases), never split by tid. A worker asleep on the futex takes tens of
-// microseconds to wake (on the 2-core VM of docs/RESULTS.md about 60 us), longer than the
-// whole frame's binning at a few thousand lights: with run() every frame would wait for it.
+// shared counters (see Phases), never split by tid. (A worker asleep on the futex takes tens
+// of microseconds to wake -- on the 2-core VM of docs/RESULTS.md about 60 us, as long as a
+// whole frame's binning at a few thousand lights: a pool whose jobs wait for every worker,
+// as this one's did until session 8, makes each frame wait for that.)
 //   State word: bits 0-7 workers inside the current job, bit 8 the job open to them, bits 9-31
 //   the job's generation (a worker enters each generation at most once).
 class WorkerPool {
@@ -97,44 +97,24 @@ public:
     }
     int size() const { return mSize; }
 
-    template <class F> void run(F& fn) { dispatch(fn, true); }
-    template <class F> void runOpen(F& fn) { dispatch(fn, false); }
-
-    void barrier()   // (run() only: every participant takes part)
-    {
-        if (mSize == 1) return;
-        const uint32_t gen = mBarrierGen.load(std::memory_order_acquire);
-        if (mBarrierCount.fetch_add(1, std::memory_order_acq_rel) + 1 == uint32_t(mSize)) {
-            mBarrierCount.store(0, std::memory_order_relaxed);
-            mBarrierGen.fetch_add(1, std::memory_order_acq_rel);
-            mBarrierGen.notify_all();
-        } else {
-            waitWhileEqual(mBarrierGen, gen);
-        }
-    }
-
-private:
-    static constexpr uint32_t COUNT_MASK = 0xffu, OPEN = 0x100u, GEN_SHIFT = 9;
-
-    template <class F> void dispatch(F& fn, bool everyone)
+    template <class F> void runOpen(F& fn)
     {
         mFn = [](void* ctx, int tid) { (*static_cast<F*>(ctx))(tid); };
         mCtx = &fn;
-        mEntered.store(0, std::memory_order_relaxed);
         mGen = (mGen + 1) & (~0u >> GEN_SHIFT);
         if (mGen == 0) mGen = 1;   // (0: the generation a new worker has "seen")
         mState.store(mGen << GEN_SHIFT | OPEN, std::memory_order_release);
         mState.notify_all();
         mFn(mCtx, 0);
-        const uint32_t workers = uint32_t(mSize - 1);
-        if (everyone)
-            for (uint32_t e; (e = mEntered.load(std::memory_order_acquire)) != workers;) waitWhileEqual(mEntered, e);
         uint32_t st = mState.fetch_and(~OPEN, std::memory_order_acq_rel) & ~OPEN;   // no one enters now
         while ((st & COUNT_MASK) != 0) {
             waitWhileEqual(mState, st);
             st = mState.load(std::memory_order_acquire);
         }
     }
+
+private:
+    static constexpr uint32_t COUNT_MASK = 0xffu, OPEN = 0x100u, GEN_SHIFT = 9;
 
     void workerLoop(int tid)
     {
@@ -154,8 +134,6 @@ private:
             if (!mState.compare_exchange_weak(st, st + 1, std::memory_order_acq_rel, std::memory_order_acquire))
                 continue;
             last = gen;
-            mEntered.fetch_add(1, std::memory_order_acq_rel);
-            mEntered.notify_all();
             mFn(mCtx, tid);
             mState.fetch_sub(1, std::memory_order_acq_rel);
             mState.notify_all();
@@ -168,10 +146,7 @@ private:
     void* mCtx = nullptr;
     uint32_t mGen = 0;   // (the caller's)
     std::atomic<uint32_t> mState{0};
-    std::atomic<uint32_t> mEntered{0};
     std::atomic<bool> mStop{false};
-    std::atomic<uint32_t> mBarrierCount{0};
-    std::atomic<uint32_t> mBarrierGen{0};
 };
 
 // The phases of a runOpen region, each a set of tasks claimed from a counter by whoever is
@@ -955,10 +930,8 @@ struct CpuBinner::Impl {
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
-    std::atomic<uint32_t> nextFill{0};
     Phases phases;                           // binFastRects
     std::vector<Scratch> scratch;            // one per thread
-    std::atomic<uint32_t> nextRow{0};
     // thesis
     std::vector<RowSpan> thesisRows;
     std::vector<uint32_t> thesisXY;          // Drop: count then dropped, [tx * tilesY + ty]
@@ -1774,45 +1747,46 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     const uint32_t rows = f.grid.tilesY, tiles = f.grid.tileCount();
     const bool unbounded = options.overflow == OverflowPolicy::Unbounded;
     const bool spansInA2 = options.overflow != OverflowPolicy::Importance;
+    const uint32_t chunks = uint32_t(std::clamp<size_t>(count / CHUNK_LIGHTS, size_t(threads), size_t(CHUNKS_PER_THREAD) * threads));
     growTo(recs, count);
-    growTo(rowCount, size_t(threads) * rows);
-    growTo(rowCursor, size_t(threads) * rows);
+    growTo(rowCount, size_t(chunks) * rows);
+    growTo(rowCursor, size_t(chunks) * rows);
     growTo(rowStart, rows + 1);
-    growTo(chunkEnd, threads);
-    growTo(chunkVisible, threads);
+    growTo(chunkEnd, chunks);
+    growTo(chunkVisible, chunks);
     if (scratch.size() < size_t(threads)) scratch.resize(threads);
     const bool drop = options.overflow == OverflowPolicy::Drop;
     if (drop) {
         prepareLines(rows, tiles);
         growTo(rowStats, rows);
     }
-    nextRow.store(0, std::memory_order_relaxed);
-    nextFill.store(0, std::memory_order_relaxed);
-
+    phases.reset();
+    auto chunkBegin = [&](uint32_t c) { return count * c / chunks; };
+    // The phases of binFastRects (tasks claimed by whichever threads are there), by rows.
     auto region = [&](int tid) {
-        auto barrier = [&] { if (threads > 1) pool->barrier(); };
-        // A: records + per-row counts of this chunk.
-        const size_t i0 = count * size_t(tid) / size_t(threads), i1 = count * size_t(tid + 1) / size_t(threads);
-        uint32_t* rc = rowCount.data() + size_t(tid) * rows;
-        std::fill(rc, rc + rows, 0u);
-        size_t slot = i0;
-        uint32_t visible = 0;
-        for (size_t i = i0; i < i1; ++i) {
-            const RecResult res = computeRec(uint32_t(i), lights[i], f, recs[slot]);
-            if (res == RecResult::Culled) continue;
-            ++visible;
-            if (res != RecResult::Tiles) continue;
-            for (int ty = recs[slot].ty0; ty <= recs[slot].ty1; ++ty) ++rc[ty];
-            ++slot;
-        }
-        chunkEnd[tid] = uint32_t(slot);
-        chunkVisible[tid] = visible;
-        barrier();
-        if (tid == 0) {
+        Scratch& sc = scratch[tid];
+        // 0 (A): records + per-row counts, per chunk of lights | row starts, each chunk's cursors
+        phases.run(0, [&] { return chunks; }, [&](uint32_t c) {
+            const size_t i0 = chunkBegin(c), i1 = chunkBegin(c + 1);
+            uint32_t* rc = rowCount.data() + size_t(c) * rows;
+            std::fill(rc, rc + rows, 0u);
+            size_t slot = i0;
+            uint32_t visible = 0;
+            for (size_t i = i0; i < i1; ++i) {
+                const RecResult res = computeRec(uint32_t(i), lights[i], f, recs[slot]);
+                if (res == RecResult::Culled) continue;
+                ++visible;
+                if (res != RecResult::Tiles) continue;
+                for (int ty = recs[slot].ty0; ty <= recs[slot].ty1; ++ty) ++rc[ty];
+                ++slot;
+            }
+            chunkEnd[c] = uint32_t(slot);
+            chunkVisible[c] = visible;
+        }, [&] {
             uint32_t pos = 0;
             for (uint32_t row = 0; row < rows; ++row) {
                 rowStart[row] = pos;
-                for (int c = 0; c < threads; ++c) {
+                for (uint32_t c = 0; c < chunks; ++c) {
                     rowCursor[size_t(c) * rows + row] = pos;
                     pos += rowCount[size_t(c) * rows + row];
                 }
@@ -1820,40 +1794,35 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
             rowStart[rows] = pos;
             if (spansInA2) growTo(rowSpans, pos);
             else growTo(rowList, pos);
-        }
-        barrier();
-        // A2: row lists; chunk order + ascending slots = ascending light id within each row.
-        // Drop / Unbounded: each light's span per row is computed here, while its record is hot,
-        // and stored with its id (phase B then reads only its row's entries, in order).
-        uint32_t* cursor = rowCursor.data() + size_t(tid) * rows;
-        if (spansInA2) {
-            for (size_t s = i0; s < chunkEnd[tid]; ++s) {
-                const LightRec& l = recs[s];
-                for (int ty = l.ty0; ty <= l.ty1; ++ty) {
-                    const RowSpan rs = rowSpan(l, uint32_t(ty), f);
-                    rowSpans[cursor[ty]++] = {l.id, int16_t(rs.tx0), int16_t(rs.tx1)};
+        });
+        // 1 (A2): row lists, per chunk; chunk order + ascending slots = ascending light id within
+        // each row. Drop / Unbounded: each light's span per row is computed here, while its
+        // record is hot, and stored with its id (the row passes then read only their entries).
+        phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
+            uint32_t* cursor = rowCursor.data() + size_t(c) * rows;
+            const size_t s0 = chunkBegin(c), s1 = chunkEnd[c];
+            if (spansInA2) {
+                for (size_t s = s0; s < s1; ++s) {
+                    const LightRec& l = recs[s];
+                    for (int ty = l.ty0; ty <= l.ty1; ++ty) {
+                        const RowSpan rs = rowSpan(l, uint32_t(ty), f);
+                        rowSpans[cursor[ty]++] = {l.id, int16_t(rs.tx0), int16_t(rs.tx1)};
+                    }
                 }
+            } else {
+                for (size_t s = s0; s < s1; ++s)
+                    for (int ty = recs[s].ty0; ty <= recs[s].ty1; ++ty) rowList[cursor[ty]++] = uint32_t(s);
             }
-        } else {
-            for (size_t s = i0; s < chunkEnd[tid]; ++s)
-                for (int ty = recs[s].ty0; ty <= recs[s].ty1; ++ty) rowList[cursor[ty]++] = uint32_t(s);
-        }
-        barrier();
-        // B: rows handed out dynamically; each row owns its tiles.
-        Scratch& sc = scratch[tid];
-        if (drop) {   // compact lists: counts of every row, offsets, then the ids
-            for (uint32_t row; (row = nextRow.fetch_add(1, std::memory_order_relaxed)) < rows;) countRow(row, sc, f);
-            barrier();
-            if (tid == 0) packLines(rows, out);
-            barrier();
-            for (uint32_t row; (row = nextFill.fetch_add(1, std::memory_order_relaxed)) < rows;) fillRowDrop(row, sc, f, out);
-            return;
-        }
-        for (uint32_t row; (row = nextRow.fetch_add(1, std::memory_order_relaxed)) < rows;)
-            processRow(row, sc, f, out);
-        if (unbounded) {
-            barrier();
-            if (tid == 0) {
+        }, [] {});
+        // 2 (B): per row (a row owns its tiles): Drop: the counts | offsets (compact lists);
+        //    Importance: the lists; Unbounded: the counts | offsets
+        phases.run(2, [&] { return rows; }, [&](uint32_t row) {
+            if (drop) countRow(row, sc, f);
+            else processRow(row, sc, f, out);
+        }, [&] {
+            if (drop) {
+                packLines(rows, out);
+            } else if (unbounded) {
                 uint32_t sum = 0;
                 for (uint32_t t = 0; t < tiles; ++t) {
                     out.offset[t] = sum;
@@ -1861,16 +1830,19 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
                 }
                 out.indices.resize(sum);
             }
-            barrier();
-            for (uint32_t row; (row = nextFill.fetch_add(1, std::memory_order_relaxed)) < rows;)
-                fillRowUnbounded(row, sc, f, out);
-        }
+        });
+        // 3: per row, the ids (Drop, Unbounded)
+        phases.run(3, [&] { return drop || unbounded ? rows : 0u; }, [&](uint32_t row) {
+            if (drop) fillRowDrop(row, sc, f, out);
+            else fillRowUnbounded(row, sc, f, out);
+        }, [] {});
+        if (tid == 0) phases.waitOpen(4);   // (the caller returns with every list written)
     };
-    if (threads > 1) pool->run(region);
+    if (threads > 1) pool->runOpen(region);
     else region(0);
 
     uint32_t visible = 0;
-    for (int c = 0; c < threads; ++c) visible += chunkVisible[c];
+    for (uint32_t c = 0; c < chunks; ++c) visible += chunkVisible[c];
     out.visibleLights = visible;
 }
 

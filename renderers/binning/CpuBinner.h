@@ -46,9 +46,9 @@
 //           pieces of rows by several threads (TILELAB_CPU_SPLIT_BANDS=0: whole bands).
 //           Same lists either way (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn it off).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
-//           pool of `threads` (the caller is thread 0), one parallel region per frame:
-//             A  lights split in equal chunks: cull + bounds, records stored compacted,
-//                per-chunk count of lights per tile row            | barrier, prefix sums
+//           the same phases of claimed tasks as above (the caller never waits for a worker):
+//             A  lights in chunks (1-4 per thread): cull + bounds, records stored compacted,
+//                per-chunk count of lights per tile row            | prefix sums
 //             A2 each chunk writes its light slots into the row lists (rows x ascending ids);
 //                Drop / Unbounded: with each light's id and tile span in that row (rowSpan
 //                computed here while the light's record is hot, 8 bytes per entry)

@@ -384,10 +384,10 @@ TEST(CpuBinnerDeterminism, FastIdenticalAcrossThreadCounts)
     }
 }
 
-// One binner, one pool, frames alternating between the plain-rects path (its region open to
-// workers that wake late: WorkerPool::runOpen) and the row path (every worker takes part: run),
-// some after a pause long enough for the workers to fall asleep on the futex, so late workers
-// meet finished and newer frames. Every frame's lists must still equal a single-thread binner's.
+// One binner, one pool, frames alternating between the plain-rects path and the row path (two
+// different regions, both open to workers that wake late: WorkerPool::runOpen), some after a
+// pause long enough for the workers to fall asleep on the futex, so late workers meet finished
+// and newer frames. Every frame's lists must still equal a single-thread binner's.
 TEST(CpuBinnerPool, LateWorkersAndMixedRegions)
 {
     const TileGrid g = TileGrid::make(1000, 563, 16);
