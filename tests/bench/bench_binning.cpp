@@ -12,7 +12,7 @@
 // timed on its own; counters thesis_us / fast_us (means) and speedup = their ratio. On a machine
 // whose speed drifts (a VM: up to 1.5x within minutes) this ratio is steadier than two separate
 // cases' times, which are measured minutes apart.
-// paced/<scene>/<variant>/S16/L<lights>[/T<threads>]: one bin() per "frame", the calling thread
+// paced/<scene>/<variant>[/sphere+rows]/S16/L<lights>[/T<threads>]: one bin() per "frame", the calling thread
 // busy for 2 ms in between (the rest of a frame), so the pool's workers have gone to sleep when
 // it starts, as in the app; the time of bin() alone. Back-to-back cases find them still spinning.
 #include <benchmark/benchmark.h>
@@ -165,14 +165,14 @@ void runGoal(benchmark::State& state, SceneKind kind, uint32_t count)
     state.counters["speedup"] = fastS > 0 ? thesisS / fastS : 0.0;
 }
 
-void runPaced(benchmark::State& state, SceneKind kind, CpuTilerVariant variant, uint32_t count, int threads)
+void runPaced(benchmark::State& state, SceneKind kind, CpuTilerVariant variant, uint32_t count, int threads, bool refine)
 {
     const BenchScene& s = scene(kind, count);
     const TileGrid grid = TileGrid::make(1920, 1080, 16);
     CpuBinner binner;
     BinningOptions o;
     o.bounds = BoundsMethod::Sphere;
-    o.refineRows = false;
+    o.refineRows = refine;
     o.overflow = OverflowPolicy::Drop;
     o.tileDepth = s.depth;
     o.variant = variant;
@@ -239,12 +239,15 @@ int main(int argc, char** argv)
         }
     for (SceneKind k : {SceneKind::Courtyard, SceneKind::Landscape}) {
         const std::string sc = k == SceneKind::Courtyard ? "courtyard" : "landscape";
-        benchmark::RegisterBenchmark(("paced/" + sc + "/thesis/S16/L2000").c_str(), runPaced, k, thesis, 2000u, 0)
+        benchmark::RegisterBenchmark(("paced/" + sc + "/thesis/S16/L2000").c_str(), runPaced, k, thesis, 2000u, 0, false)
             ->UseManualTime()->Unit(benchmark::kMicrosecond);
-        for (int threads : {0, 1}) {
-            const std::string name = "paced/" + sc + "/fast/S16/L2000" + (threads ? "/T1" : "");
-            benchmark::RegisterBenchmark(name.c_str(), runPaced, k, fast, 2000u, threads)->UseManualTime()->Unit(benchmark::kMicrosecond);
-        }
+        for (bool refine : {false, true})   // (sphere+rows: the app's default bounds)
+            for (int threads : {0, 1}) {
+                const std::string name = "paced/" + sc + "/fast" + (refine ? "/sphere+rows" : "") + "/S16/L2000" +
+                                         (threads ? "/T1" : "");
+                benchmark::RegisterBenchmark(name.c_str(), runPaced, k, fast, 2000u, threads, refine)
+                    ->UseManualTime()->Unit(benchmark::kMicrosecond);
+            }
     }
     benchmark::RegisterBenchmark("thread/jthread_spawn_join", jthreadSpawnJoin)->Unit(benchmark::kMicrosecond);
     benchmark::Initialize(&argc, argv);
