@@ -930,7 +930,7 @@ struct CpuBinner::Impl {
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
-    Phases phases;                           // binFastRects
+    Phases phases;                           // both fast paths
     std::vector<Scratch> scratch;            // one per thread
     // thesis
     std::vector<RowSpan> thesisRows;
@@ -968,6 +968,20 @@ struct CpuBinner::Impl {
     void binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
     void binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out);
+    // Both fast paths: how many threads and chunks of lights a frame of `count` lights uses
+    // (starts the pool at that size), chunk c's lights [begin(c), begin(c + 1)).
+    struct FastSplit {
+        size_t count;
+        int threads;
+        uint32_t chunks;
+        size_t begin(uint32_t c) const { return count * c / chunks; }
+    };
+    FastSplit startFast(size_t count);
+    // Both fast paths, between the per-chunk counts and the copy (a counting sort by line --
+    // band or row -- keyed by chunk): each line's start in the shared list (lineStart[lines] =
+    // the total) and each chunk's write cursor per line (rowCursor), from rowCount.
+    uint32_t chunkLineStarts(uint32_t chunks, uint32_t lines, uint32_t* lineStart);
+    uint32_t visibleOfChunks(uint32_t chunks) const;
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, uint32_t chunk, Scratch& s,
                     uint32_t* bandCounts);
     void prepareLines(uint32_t lines, uint32_t tiles);
@@ -1663,20 +1677,50 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
     }
 }
 
-void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
+CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count)
 {
-    const size_t count = lights.size();
     const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
+    // A few chunks per thread, so that a worker that wakes late still finds some, and whoever
+    // is there takes them.
+    const uint32_t chunks = uint32_t(std::clamp<size_t>(count / CHUNK_LIGHTS, size_t(threads), size_t(CHUNKS_PER_THREAD) * threads));
+    growTo(chunkEnd, chunks);
+    growTo(chunkVisible, chunks);
+    if (scratch.size() < size_t(threads)) scratch.resize(threads);
+    phases.reset();
+    return {count, threads, chunks};
+}
+
+uint32_t CpuBinner::Impl::chunkLineStarts(uint32_t chunks, uint32_t lines, uint32_t* lineStart)
+{
+    uint32_t pos = 0;
+    for (uint32_t l = 0; l < lines; ++l) {
+        lineStart[l] = pos;
+        for (uint32_t c = 0; c < chunks; ++c) {
+            rowCursor[size_t(c) * lines + l] = pos;
+            pos += rowCount[size_t(c) * lines + l];
+        }
+    }
+    lineStart[lines] = pos;
+    return pos;
+}
+
+uint32_t CpuBinner::Impl::visibleOfChunks(uint32_t chunks) const
+{
+    uint32_t visible = 0;
+    for (uint32_t c = 0; c < chunks; ++c) visible += chunkVisible[c];
+    return visible;
+}
+
+void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
+{
+    const FastSplit split = startFast(lights.size());
+    const int threads = split.threads;
+    const uint32_t chunks = split.chunks;   // chunks of lights: bounds, then their rects into the band lists
     const uint32_t rows = f.grid.tilesY;
     bandRows = BAND_ROWS;
     bandCount = (rows + bandRows - 1) / bandRows;
-    // Chunks of lights (bounds, then their rects into the band lists): a few per thread, so that
-    // a worker that wakes late still finds some, and whoever is there takes them.
-    const uint32_t chunks = uint32_t(std::clamp<size_t>(count / CHUNK_LIGHTS, size_t(threads), size_t(CHUNKS_PER_THREAD) * threads));
-    growTo(rects, count);
-    growTo(chunkEnd, chunks);
-    growTo(chunkVisible, chunks);
+    growTo(rects, lights.size());
     growTo(rowCount, size_t(chunks) * bandCount);
     growTo(rowCursor, size_t(chunks) * bandCount);
     growTo(bandStart, bandCount + 1);
@@ -1685,10 +1729,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(rowStats, rows);
     growTo(bandDirect, bandCount);
     growTo(bandWidths, bandCount);
-    if (scratch.size() < size_t(threads)) scratch.resize(threads);
-    phases.reset();
     const uint32_t bands = bandCount;
-    auto chunkBegin = [&](uint32_t c) { return count * c / chunks; };
     // Four phases, each a set of tasks; the thread that finishes a phase's last task runs the
     // step between it and the next phase, then opens the next one (Phases::run).
     auto region = [&](int tid) {
@@ -1696,24 +1737,15 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         // 0: bounds and rects per chunk, each chunk's rects per band (counting sort: chunk
         //    order + ascending slots = ascending light id) | band starts, each chunk's cursors
         phases.run(0, [&] { return chunks; }, [&](uint32_t c) {
-            rectsChunk(lights, chunkBegin(c), chunkBegin(c + 1), f, c, sc, rowCount.data() + size_t(c) * bands);
+            rectsChunk(lights, split.begin(c), split.begin(c + 1), f, c, sc, rowCount.data() + size_t(c) * bands);
         }, [&] {
-            uint32_t pos = 0;
-            for (uint32_t b = 0; b < bands; ++b) {
-                bandStart[b] = pos;
-                for (uint32_t c = 0; c < chunks; ++c) {
-                    rowCursor[size_t(c) * bands + b] = pos;
-                    pos += rowCount[size_t(c) * bands + b];
-                }
-            }
-            bandStart[bands] = pos;
-            growTo(bandRects, pos);
+            growTo(bandRects, chunkLineStarts(chunks, bands, bandStart.data()));
             orderBands([&](uint32_t b) { return uint64_t(bandStart[b + 1] - bandStart[b]); });
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
             uint32_t* cur = rowCursor.data() + size_t(c) * bands;
-            for (size_t e = chunkBegin(c); e < chunkEnd[c]; ++e)
+            for (size_t e = split.begin(c); e < chunkEnd[c]; ++e)
                 for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
                     bandRects[cur[b]++] = rects[e];
         }, [] {});
@@ -1733,41 +1765,33 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     };
     if (threads > 1) pool->runOpen(region);
     else region(0);
-    uint32_t visible = 0;
-    for (uint32_t c = 0; c < chunks; ++c) visible += chunkVisible[c];
-    out.visibleLights = visible;
+    out.visibleLights = visibleOfChunks(chunks);
 }
 
 void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
     if (options.overflow == OverflowPolicy::Drop && !f.refine) return binFastRects(lights, f, out);
-    const size_t count = lights.size();
-    const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
-    if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
+    const FastSplit split = startFast(lights.size());
+    const int threads = split.threads;
+    const uint32_t chunks = split.chunks;
     const uint32_t rows = f.grid.tilesY, tiles = f.grid.tileCount();
     const bool unbounded = options.overflow == OverflowPolicy::Unbounded;
     const bool spansInA2 = options.overflow != OverflowPolicy::Importance;
-    const uint32_t chunks = uint32_t(std::clamp<size_t>(count / CHUNK_LIGHTS, size_t(threads), size_t(CHUNKS_PER_THREAD) * threads));
-    growTo(recs, count);
+    growTo(recs, lights.size());
     growTo(rowCount, size_t(chunks) * rows);
     growTo(rowCursor, size_t(chunks) * rows);
     growTo(rowStart, rows + 1);
-    growTo(chunkEnd, chunks);
-    growTo(chunkVisible, chunks);
-    if (scratch.size() < size_t(threads)) scratch.resize(threads);
     const bool drop = options.overflow == OverflowPolicy::Drop;
     if (drop) {
         prepareLines(rows, tiles);
         growTo(rowStats, rows);
     }
-    phases.reset();
-    auto chunkBegin = [&](uint32_t c) { return count * c / chunks; };
     // The phases of binFastRects (tasks claimed by whichever threads are there), by rows.
     auto region = [&](int tid) {
         Scratch& sc = scratch[tid];
         // 0 (A): records + per-row counts, per chunk of lights | row starts, each chunk's cursors
         phases.run(0, [&] { return chunks; }, [&](uint32_t c) {
-            const size_t i0 = chunkBegin(c), i1 = chunkBegin(c + 1);
+            const size_t i0 = split.begin(c), i1 = split.begin(c + 1);
             uint32_t* rc = rowCount.data() + size_t(c) * rows;
             std::fill(rc, rc + rows, 0u);
             size_t slot = i0;
@@ -1783,15 +1807,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
             chunkEnd[c] = uint32_t(slot);
             chunkVisible[c] = visible;
         }, [&] {
-            uint32_t pos = 0;
-            for (uint32_t row = 0; row < rows; ++row) {
-                rowStart[row] = pos;
-                for (uint32_t c = 0; c < chunks; ++c) {
-                    rowCursor[size_t(c) * rows + row] = pos;
-                    pos += rowCount[size_t(c) * rows + row];
-                }
-            }
-            rowStart[rows] = pos;
+            const uint32_t pos = chunkLineStarts(chunks, rows, rowStart.data());
             if (spansInA2) growTo(rowSpans, pos);
             else growTo(rowList, pos);
         });
@@ -1800,7 +1816,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
         // record is hot, and stored with its id (the row passes then read only their entries).
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
             uint32_t* cursor = rowCursor.data() + size_t(c) * rows;
-            const size_t s0 = chunkBegin(c), s1 = chunkEnd[c];
+            const size_t s0 = split.begin(c), s1 = chunkEnd[c];
             if (spansInA2) {
                 for (size_t s = s0; s < s1; ++s) {
                     const LightRec& l = recs[s];
@@ -1840,10 +1856,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     };
     if (threads > 1) pool->runOpen(region);
     else region(0);
-
-    uint32_t visible = 0;
-    for (uint32_t c = 0; c < chunks; ++c) visible += chunkVisible[c];
-    out.visibleLights = visible;
+    out.visibleLights = visibleOfChunks(chunks);
 }
 
 // ---- 6 CpuBinner ------------------------------------------------------------------------
