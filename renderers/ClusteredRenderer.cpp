@@ -215,10 +215,7 @@ bool ClusteredRenderer::syncCapacity(bool coarse) {
     bool& pending = coarse ? mSyncCoarse : mSyncFine;
     if (!pending) return false;
     pending = false;
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    uint32_t words[2] = {0, 0};
-    glGetNamedBufferSubData(coarse ? mCoarseStats.id() : mStats.id(), 0, sizeof words, words);
-    const uint32_t total = words[1];
+    const uint32_t total = gl::readScanTotal(coarse ? mCoarseStats.id() : mStats.id());
     uint32_t& want = coarse ? mWantCoarse : mWantCapacity;
     want = std::max(want, total);
     uint32_t& capacity = coarse ? mCoarseCapacity : mCapacity;

@@ -221,10 +221,7 @@ void TiledGpuRenderer::scanTiles(const ListSet& set, uint32_t level) {
 void TiledGpuRenderer::syncCapacity(ListSet& set, uint32_t level) {
     if (!set.sync) return;
     set.sync = false;
-    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-    uint32_t words[2] = {0, 0};
-    glGetNamedBufferSubData(set.stats.id(), 0, sizeof words, words);
-    const uint32_t total = words[1];
+    const uint32_t total = gl::readScanTotal(set.stats.id());
     set.wantCapacity = std::max(set.wantCapacity, total);
     if (total <= set.capacity || (mCapacityLimit && set.capacity >= mCapacityLimit)) return;
     gl::DebugGroup g("grow the lists to this frame's total, scan again");

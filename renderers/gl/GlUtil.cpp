@@ -65,6 +65,13 @@ void clearBufferWords(GLuint buffer, size_t bytes) {
     glClearNamedBufferSubData(buffer, GL_R32UI, 0, GLsizeiptr(bytes), GL_RED_INTEGER, GL_UNSIGNED_INT, nullptr);
 }
 
+uint32_t readScanTotal(GLuint stats) {
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    uint32_t words[2] = {0, 0};
+    glGetNamedBufferSubData(stats, 0, sizeof words, words);
+    return words[1];
+}
+
 void setUniform(GLuint program, const char* name, uint32_t v) {
     GLint loc = glGetUniformLocation(program, name);
     if (loc >= 0) glProgramUniform1ui(program, loc, v);

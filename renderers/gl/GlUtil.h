@@ -63,6 +63,9 @@ Sampler makeSampler(const std::string& name);
 size_t growBuffer(Buffer& buf, size_t& have, size_t bytes, const std::string& name);
 // Sets every 32-bit word of the first `bytes` of a buffer to 0.
 void clearBufferWords(GLuint buffer, size_t bytes);
+// Synchronous readback (waits for the GPU) of the references a list scan kept in total
+// (cullStats.y of the stats buffer tile_scan.comp writes), after the scan's dispatch.
+uint32_t readScanTotal(GLuint stats);
 // glProgramUniform* by name; uniforms the program does not use are skipped.
 void setUniform(GLuint program, const char* name, uint32_t v);
 void setUniform(GLuint program, const char* name, uint32_t x, uint32_t y);
