@@ -226,7 +226,10 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(460, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("tilelab");
-    ImGui::PushItemWidth(-ImGui::GetFontSize() * 11);
+    // Widgets leave room for the widest label (the settings keys), whatever the font.
+    float labelWidth = 0.0f;
+    for (const SettingsField& f : settingsFields()) labelWidth = std::max(labelWidth, ImGui::CalcTextSize(f.key).x);
+    ImGui::PushItemWidth(-(labelWidth + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::GetFontSize() * 0.5f));
     if (!st.gpuName.empty()) ImGui::TextDisabled("%s", st.gpuName.c_str());
     double gpuMs = meanOf(recent, &FrameStats::gpuFrameMs), cpuMs = meanOf(recent, &FrameStats::cpuFrameMs);
     ImGui::Text("%.1f FPS (GPU %.2f ms, CPU %.2f ms)", ImGui::GetIO().Framerate, gpuMs, cpuMs);
