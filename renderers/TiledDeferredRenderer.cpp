@@ -81,8 +81,10 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
             mGBuffer.bindTextures();
             glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
             glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
-            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.transparentHeaderBuffer());
-            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.transparentIndexBuffer());
+            // The opaque candidates (the transparent set, when there is one, is culled by the
+            // transparent fragments' depths: not valid for opaque pixels).
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.tileHeaderBuffer());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.tileIndexBuffer());
             glBindImageTexture(TL_IMG_HDR, mGBuffer.hdrColor(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
             GLuint gx = (GLuint(ctx.targets.width()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
             GLuint gy = (GLuint(ctx.targets.height()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
@@ -93,7 +95,8 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
     }
     if (ctx.settings.transparency && ctx.scene.hasTransparent()) {
         // Transparent surfaces: tiled forward over the candidates (their light rects and, with
-        // depth bounds, only the max bound), not over every light: 1M lights stay affordable.
+        // depth bounds, the transparent fragments' depth range), not over every light: 1M lights
+        // stay affordable.
         glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.transparentHeaderBuffer());

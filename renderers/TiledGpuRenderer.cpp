@@ -47,7 +47,12 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
       mDepthSS("tile depth bounds", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
       mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}),
       mJoin("coarse tile headers (join the chunks)", {{GL_COMPUTE_SHADER, "tiled/tile_coarse_headers.comp"}}),
-      mRectScan("tile counts from the light rects (2D prefix sum)", {{GL_COMPUTE_SHADER, "tiled/tile_rect_counts.comp"}}) {
+      mRectScan("tile counts from the light rects (2D prefix sum)", {{GL_COMPUTE_SHADER, "tiled/tile_rect_counts.comp"}}),
+      mRangeDraw("transparent depth range (draw)",
+                 {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/transparent_range.frag"}}),
+      mRangeSS("transparent depth range per tile", {{GL_COMPUTE_SHADER, "tiled/tile_transparent_range.comp"}}, {{"TL_RANGE_MSAA", "0"}}),
+      mRangeMS("transparent depth range per tile (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_transparent_range.comp"}},
+               {{"TL_RANGE_MSAA", "1"}}) {
     mShade.build();
     if (mMode == Mode::Ordered) {
         mLightsProg.build();
@@ -59,6 +64,9 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     if (mMode == Mode::Atomic) mClamp.build();
     mDepthSS.build();
     mDepthMS.build();
+    mRangeDraw.build();
+    mRangeSS.build();
+    mRangeMS.build();
     const std::string n = name();
     mOpaque.stats = gl::makeBuffer(n + ": cull stats (visible, total refs)", 16, nullptr, 0);
     mTransparent.stats = gl::makeBuffer(n + ": transparent cull stats", 16, nullptr, 0);
@@ -66,6 +74,10 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     // Always bound (slots 3, 7, 8 are declared by the cull shaders), so never left empty.
     mTileDepth = gl::makeBuffer(n + ": tile depth bounds", 16, nullptr, 0);
     mTileDepthBytes = 16;
+    mTileDepthT = gl::makeBuffer(n + ": transparent tile depth range", 16, nullptr, 0);
+    mTileDepthTBytes = 16;
+    // Benchmark hook: TILELAB_TRANSPARENT_RANGE=0 culls the transparent lists by the max bound only.
+    if (const char* e = std::getenv("TILELAB_TRANSPARENT_RANGE")) mTransparentRangeAllowed = std::string(e) != "0";
     mCoarse.headers = gl::makeBuffer(n + ": coarse tile headers", 16, nullptr, 0);
     mCoarse.headerBytes = 16;
     mCoarse.indices = gl::makeBuffer(n + ": coarse tile light indices", 16, nullptr, 0);
@@ -82,7 +94,8 @@ TiledGpuRenderer::~TiledGpuRenderer() = default;
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS, &mJoin, &mRectScan};
+    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS, &mJoin, &mRectScan,
+                               &mRangeDraw, &mRangeSS, &mRangeMS};
     for (gl::Program* p : programs) {
         if (p == &mClamp && mMode != Mode::Atomic) continue;
         if ((p == &mLightsProg || p == &mJoin || p == &mRectScan) && mMode != Mode::Ordered) continue;
@@ -94,7 +107,8 @@ bool TiledGpuRenderer::reloadShaders(bool force) {
 
 std::string TiledGpuRenderer::shaderErrors() const {
     std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError() +
-                    mDepthSS.lastError() + mDepthMS.lastError();
+                    mDepthSS.lastError() + mDepthMS.lastError() + mRangeDraw.lastError() + mRangeSS.lastError() +
+                    mRangeMS.lastError();
     if (mMode == Mode::Atomic) e += mClamp.lastError();
     else e += mLightsProg.lastError() + mJoin.lastError() + mRectScan.lastError();
     return e;
@@ -143,6 +157,8 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mDepth = uint32_t(std::max(1, s.tileDepth));
     mDepthMode = parseDepthMode(s.depthBounds);
     mTransparentLists = mDepthMode != TL_DEPTHB_OFF && s.transparency && ctx.scene.hasTransparent();
+    mTransparentRange = mTransparentLists && mTransparentRangeAllowed && mRangeDraw.valid() &&
+                        (ctx.targets.samples() > 1 ? mRangeMS.valid() : mRangeSS.valid());
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
     // Transparent lists exist only with depth bounds on, so with them off the opaque set is the only one.
     mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsAllowed;
@@ -154,7 +170,7 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     // this frame's unbounded lists wait once for their own totals (syncCapacity).
     const uint64_t key = (uint64_t(ctx.lightCount) << 32) ^ (uint64_t(tiles) << 8) ^ (uint64_t(mBounds) << 5) ^
                          (uint64_t(mDepthMode) << 2) ^ (uint64_t(mTwoLevel) << 1) ^ uint64_t(mMode == Mode::Atomic) ^
-                         (uint64_t(mTransparentLists) << 4) ^ (uint64_t(mUnbounded) << 7);
+                         (uint64_t(mTransparentLists) << 4) ^ (uint64_t(mUnbounded) << 7) ^ (uint64_t(mTransparentRange) << 6);
     if (key != mSyncKey) {
         mSyncKey = key;
         mOpaque.sync = mTransparent.sync = mCoarse.sync = true;
@@ -165,6 +181,8 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
         gl::growBuffer(mLightRecords, mLightRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, (n + ": light records").c_str());
     if (mRectCounts) gl::growBuffer(mRectDiff, mRectDiffBytes, size_t(tiles) * 4, (n + ": light rect difference grid").c_str());
     if (mDepthMode != TL_DEPTHB_OFF) gl::growBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
+    if (mTransparentRange)
+        gl::growBuffer(mTileDepthT, mTileDepthTBytes, size_t(tiles) * 16, (n + ": transparent tile depth range").c_str());
     if (mTwoLevel) {
         mCoarseX = divUp(mGrid.tilesX, TL_COARSE_FACTOR);
         mCoarseY = divUp(mGrid.tilesY, TL_COARSE_FACTOR);
@@ -182,7 +200,8 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
                                        uint32_t level) const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, set.headers.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, set.indices.id());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
+    const bool transparentRange = &set == &mTransparent && mTransparentRange;
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, transparentRange ? mTileDepthT.id() : mTileDepth.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, set.stats.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, set.counts.id());
     if (set.cursors) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_CURSORS, set.cursors.id());
@@ -242,6 +261,55 @@ void TiledGpuRenderer::depthBounds(FrameContext& ctx, GLuint depthTexture) {
     glBindTextureUnit(TL_TEX_DEPTH, depthTexture ? depthTexture : ctx.targets.hdrDepth());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
     gl::setUniform(p.id(), "uDepthMode", mDepthMode);
+    p.use();
+    glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
+    glBindTextureUnit(TL_TEX_DEPTH, 0);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+}
+
+uint32_t TiledGpuRenderer::transparentDepthMode() const { return mTransparentRange ? TL_DEPTHB_MINMAX : TL_DEPTHB_MAX_ONLY; }
+
+// The transparent fragments' view-distance range per tile (see the header): the transparent
+// draws into mRangeTex under the opaque depth test, then one workgroup per tile reduces it.
+void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) {
+    gl::DebugGroup g("transparent depth range (transparent draws, then per tile)");
+    const int w = ctx.targets.width(), h = ctx.targets.height(), samples = ctx.targets.samples();
+    const std::string n = name();
+    if (!mRangeTex || w != mRangeW || h != mRangeH || samples != mRangeSamples) {
+        mRangeTex = gl::makeTexture(samples > 1 ? GL_TEXTURE_2D_MULTISAMPLE : GL_TEXTURE_2D,
+                                    n + ": transparent depth range (max d, -min d)");
+        if (samples > 1) glTextureStorage2DMultisample(mRangeTex.id(), samples, GL_RG32F, w, h, GL_TRUE);
+        else glTextureStorage2D(mRangeTex.id(), 1, GL_RG32F, w, h);
+        if (!mRangeFbo) mRangeFbo = gl::makeFramebuffer(n + ": transparent depth range FBO (range + opaque depth)");
+        glNamedFramebufferTexture(mRangeFbo.id(), GL_COLOR_ATTACHMENT0, mRangeTex.id(), 0);
+        mRangeW = w, mRangeH = h, mRangeSamples = samples;
+        mRangeDepth = 0;
+    }
+    const GLuint depth = depthTexture ? depthTexture : ctx.targets.hdrDepth();
+    if (depth != mRangeDepth) {
+        glNamedFramebufferTexture(mRangeFbo.id(), GL_DEPTH_ATTACHMENT, depth, 0);
+        mRangeDepth = depth;
+    }
+    GLint previous = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
+    glBindFramebuffer(GL_FRAMEBUFFER, mRangeFbo.id());
+    const float cleared[4] = {-1e38f, -1e38f, 0.0f, 0.0f};   // (the reduce skips it)
+    glClearNamedFramebufferfv(mRangeFbo.id(), GL_COLOR, 0, cleared);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);   // (the shading pass: LESS; a superset)
+    glDepthMask(GL_FALSE);
+    glEnable(GL_BLEND);
+    glBlendEquation(GL_MAX);
+    mRangeDraw.use();
+    ctx.scene.draw(DrawClass::Transparent, ctx.eye);
+    glBlendEquation(GL_FUNC_ADD);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+    const gl::Program& p = samples > 1 ? mRangeMS : mRangeSS;
+    glBindTextureUnit(TL_TEX_DEPTH, mRangeTex.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepthT.id());
     p.use();
     glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
     glBindTextureUnit(TL_TEX_DEPTH, 0);
@@ -326,8 +394,9 @@ void TiledGpuRenderer::cullOrdered(FrameContext& ctx) {
         cullOrderedSet(mOpaque, mDepthMode, level);
     }
     if (mTransparentLists) {
-        gl::DebugGroup g("transparent lists (max depth bound only)");
-        cullOrderedSet(mTransparent, TL_DEPTHB_MAX_ONLY, level);
+        gl::DebugGroup g(mTransparentRange ? "transparent lists (the transparent fragments' depth range)"
+                                           : "transparent lists (max depth bound only)");
+        cullOrderedSet(mTransparent, transparentDepthMode(), level);
     }
     ctx.timers.tilingFine.end();
 }
@@ -378,6 +447,7 @@ void TiledGpuRenderer::cull(FrameContext& ctx, GLuint depthTexture) {
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
         if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx, depthTexture);
+        if (mTransparentRange) transparentRange(ctx, depthTexture);
         if (mMode == Mode::Ordered) {
             cullOrdered(ctx);
         } else {
@@ -386,8 +456,9 @@ void TiledGpuRenderer::cull(FrameContext& ctx, GLuint depthTexture) {
                 cullAtomic(ctx, mOpaque, mDepthMode);
             }
             if (mTransparentLists) {
-                gl::DebugGroup t("transparent lists (max depth bound only)");
-                cullAtomic(ctx, mTransparent, TL_DEPTHB_MAX_ONLY);
+                gl::DebugGroup t(mTransparentRange ? "transparent lists (the transparent fragments' depth range)"
+                                                   : "transparent lists (max depth bound only)");
+                cullAtomic(ctx, mTransparent, transparentDepthMode());
             }
         }
     } else {
@@ -511,22 +582,31 @@ std::vector<glm::vec2> TiledGpuRenderer::tileDepthBounds() const {
     return out;
 }
 
-const binning::TileLists* TiledGpuRenderer::tileLists() const {
-    if (!mRendered) return nullptr;
-    if (mListsValid) return &mLists;
+void TiledGpuRenderer::readLists(const ListSet& set, binning::TileLists& l) const {
     // Synchronous: glGetNamedBufferSubData waits for the culling passes to finish.
     const uint32_t tiles = mGrid.tileCount();
     glm::uvec4 stats(0);
-    glGetNamedBufferSubData(mOpaque.stats.id(), 0, 16, &stats);
-    binning::TileLists& l = mLists;
+    glGetNamedBufferSubData(set.stats.id(), 0, 16, &stats);
     l.grid = mGrid;
     l.depth = mDepth;
     l.policy = mUnbounded ? binning::OverflowPolicy::Unbounded
                : mImportance ? binning::OverflowPolicy::Importance : binning::OverflowPolicy::Drop;
-    gl::readListHeaders(mOpaque.headers.id(), mOpaque.indices.id(), mOpaque.indexBytes, tiles, l.offset, l.count, l.dropped, l.indices);
+    gl::readListHeaders(set.headers.id(), set.indices.id(), set.indexBytes, tiles, l.offset, l.count, l.dropped, l.indices);
     l.visibleLights = stats.x;
+}
+
+const binning::TileLists* TiledGpuRenderer::tileLists() const {
+    if (!mRendered) return nullptr;
+    if (mListsValid) return &mLists;
+    readLists(mOpaque, mLists);
     mListsValid = true;
     return &mLists;
+}
+
+const binning::TileLists* TiledGpuRenderer::transparentTileLists() const {
+    if (!mRendered || !mTransparentLists) return nullptr;
+    readLists(mTransparent, mTransparentListsCache);
+    return &mTransparentListsCache;
 }
 
 }  // namespace tl

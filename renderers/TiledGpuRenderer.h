@@ -28,10 +28,17 @@
 // to a view-distance range [zmin, zmax] (tiles without geometry: empty) and, for bitmask, a
 // 32-cell geometry mask over it (Harada's 2.5D culling); the cull then keeps a light only if
 // its view-depth interval [z-r, z+r] (slightly padded: conservative) overlaps the range /
-// its cell mask meets the tile's. Transparent surfaces lie in front of the opaque depth, so
-// when the scene draws some, a second list set is built for the transparent pass with only
-// the max bound ([near, zmax]; a tile without opaque geometry: no bound) and bound between
-// the opaque and the transparent draws. tileLists() returns the opaque set.
+// its cell mask meets the tile's. Transparent surfaces are not in the opaque depth, so when
+// the scene draws some, a second list set is built for the transparent pass and bound between
+// the opaque and the transparent draws: the transparent draws are first rasterised into a
+// MAX-blended (d, -d) target under the opaque depth test (transparent_range.frag) and reduced
+// per tile (tile_transparent_range.comp) to the view-distance range of the transparent
+// fragments, and the transparent lists keep the lights whose depth interval meets that range
+// (minmax test; a tile without transparent fragments: an empty list). A banner in front of a
+// far wall then collects the lights around the banner, not every light between the eye and the
+// wall. Without the range programs (or with TILELAB_TRANSPARENT_RANGE=0, for A/B runs) the
+// transparent lists fall back to the max bound only ([near, opaque zmax]; a tile without opaque
+// geometry: no bound). tileLists() returns the opaque set.
 //
 // Two levels (tiled-gpu only), used automatically when the frame has more than
 // twoLevelThreshold() lights (default TWO_LEVEL_THRESHOLD = 4096): lights are first culled
@@ -89,8 +96,9 @@ public:
     std::vector<glm::vec2> tileDepthBounds() const override;
     GLuint tileHeaderBuffer() const override { return mRendered ? mOpaque.headers.id() : 0; }
     GLuint tileIndexBuffer() const override { return mRendered ? mOpaque.indices.id() : 0; }
-    // The lists for transparent surfaces: the second set (max depth bound only) when depth
-    // bounds built one, else the opaque set (no depth bounds: valid for any surface).
+    // The lists for transparent surfaces: the second set (the transparent fragments' depth
+    // range, or the max bound only) when depth bounds built one, else the opaque set (no depth
+    // bounds: valid for any surface). With a second set, not valid for opaque surfaces.
     GLuint transparentHeaderBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.headers.id() : mOpaque.headers.id(); }
     GLuint transparentIndexBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.indices.id() : mOpaque.indices.id(); }
 
@@ -103,6 +111,12 @@ public:
     // Test hook: off = count the hits by testing every candidate (the path depth bounds use).
     void setRectCounts(bool on) { mRectCountsAllowed = on; }
     bool usedRectCounts() const { return mRectCounts; }   // in the last frame
+    // Test hook: off = transparent lists by the max bound only (also TILELAB_TRANSPARENT_RANGE=0).
+    void setTransparentRange(bool on) { mTransparentRangeAllowed = on; }
+    bool usedTransparentRange() const { return mTransparentRange; }   // in the last frame
+    // Synchronous readback of the last frame's transparent lists (as tileLists(); nullptr without
+    // a second set).
+    const binning::TileLists* transparentTileLists() const;
     // Overflow-safety test hook: every index list (opaque, transparent, coarse) gets `words`
     // extra words past its capacity, filled with GUARD_WORD before the culling; guardIntact()
     // says whether the last frame left them all untouched (a synchronous readback).
@@ -141,6 +155,8 @@ private:
     void configure(FrameContext& ctx);
     void configureSet(ListSet& set, uint32_t tiles, uint64_t entryGuess, bool unbounded, bool cursors, const std::string& what);
     void depthBounds(FrameContext& ctx, GLuint depthTexture);
+    void transparentRange(FrameContext& ctx, GLuint depthTexture);
+    uint32_t transparentDepthMode() const;   // the transparent set's cull test (TL_DEPTHB_*)
     void cull(FrameContext& ctx, GLuint depthTexture = 0);
     void cullOrdered(FrameContext& ctx);
     void cullOrderedSet(ListSet& set, uint32_t depthMode, uint32_t level);
@@ -151,17 +167,21 @@ private:
     void queueReadback();
     void collectReadback(FrameContext& ctx);
     void rectCounts();
+    void readLists(const ListSet& set, binning::TileLists& out) const;
     void bindCullBuffers(GLuint program, uint32_t pass, const ListSet& set, uint32_t depthMode, uint32_t level) const;
 
     Mode mMode;
     ScenePasses mPasses;
     gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS, mJoin, mRectScan;
+    gl::Program mRangeDraw, mRangeSS, mRangeMS;   // the transparent fragments' depth range
     // Per-frame configuration (from Settings and the viewport).
     binning::TileGrid mGrid;
     uint32_t mBounds = 0;          // TL_BOUNDS_*
     uint32_t mDepth = 1;
     uint32_t mDepthMode = 0;       // TL_DEPTHB_OFF / _MINMAX / _BITMASK
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
+    bool mTransparentRange = false;   // ... culled by the transparent fragments' depth range
+    bool mTransparentRangeAllowed = true;
     bool mTwoLevel = false;        // two-level culling this frame
     bool mRectCounts = false;      // exact per-tile counts from the rects this frame
     bool mRectCountsAllowed = true;
@@ -184,6 +204,13 @@ private:
     size_t mRectDiffBytes = 0;
     gl::Buffer mTileDepth;         // per tile uvec4(zmin bits, zmax bits, mask, 0)
     size_t mTileDepthBytes = 0;
+    gl::Buffer mTileDepthT;        // the same for the transparent fragments (transparentRange)
+    size_t mTileDepthTBytes = 0;
+    gl::Texture mRangeTex;         // RG32F (MS with MSAA): per sample (max d, -min d) of transparent fragments
+    gl::Framebuffer mRangeFbo;     // mRangeTex + the opaque depth (read only)
+    int mRangeW = 0, mRangeH = 0, mRangeSamples = 0;
+    GLuint mRangeDepth = 0;        // the depth texture attached to mRangeFbo
+    mutable binning::TileLists mTransparentListsCache;
     gl::ReadbackRing mReadback{std::string(name()) + ": stats readback"};
     bool mRendered = false;
     // tileLists() cache.

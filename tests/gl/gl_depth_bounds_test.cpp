@@ -4,7 +4,9 @@
 //     removes; both remove something in the room (printed); tile ranges are sane and reach
 //     the tile dump as "depth_bounds"
 //   - the image equals forward within 1/255 when nothing drops (opaque and the blended
-//     banner, whose lists are built without the min bound), MSAA 1 and 4
+//     banner, whose lists are culled by the transparent fragments' depth range), MSAA 1 and 4
+//   - the transparent lists by that range are subsets of the max-bound-only lists, with fewer
+//     entries, and empty where no transparent fragment is, both tilers, MSAA 1 and 4
 //   - two levels (threshold forced low) give lists identical to one level: 20k lights,
 //     160 x 96, drop / unbounded / importance, with and without depth bounds
 //   - the exact per-tile counts from the light rects (depth bounds off) give the lists, dropped
@@ -161,7 +163,7 @@ TEST(DepthBounds, EmptyTilesAndDump) {
 }
 
 // The image equals forward within 1/255 with depth bounds (nothing drops), including the
-// blended banner (lists without the min bound), MSAA 1 and 4.
+// blended banner (lists by the transparent fragments' depth range), MSAA 1 and 4.
 TEST(DepthBounds, ImageMatchesForward) {
     auto lights = test::roomLights(150, 7, 1.0f, 3.5f);
     auto cams = test::roomCameras(7, 1);
@@ -182,11 +184,64 @@ TEST(DepthBounds, ImageMatchesForward) {
                     room.set(s, lights, &cams[ci]);
                     binning::TileLists l = room.renderLists();
                     EXPECT_EQ(l.droppedRefs(), 0u);
+                    ASSERT_NE(gpuOf(room.lab), nullptr);
+                    EXPECT_TRUE(gpuOf(room.lab)->usedTransparentRange()) << r << " " << mode << " msaa " << msaa;
                     auto d = test::diffImages(refImg, room.lab.targets().readLdr(), 1);
                     EXPECT_EQ(d.differing, 0) << r << " " << mode << " msaa " << msaa << " camera#" << ci << " max diff "
                                               << d.maxDiff;
                 }
             }
+        }
+    }
+}
+
+// The transparent lists by the transparent fragments' depth range against the max-bound-only
+// lists ([near, opaque zmax]): per tile a subset, fewer entries in all, and empty in the tiles
+// no transparent fragment reaches (most of the room's tiles: the banner covers few).
+TEST(DepthBounds, TransparentListsByTheirOwnRange) {
+    auto lights = test::roomLights(150, 7, 1.0f, 3.5f);
+    auto cams = test::roomCameras(7, 1);
+    for (int msaa : {1, 4}) {
+        for (const char* r : {"tiled-gpu", "tiled-gpu-atomic"}) {
+            uint64_t rangeRefs = 0, maxOnlyRefs = 0, emptied = 0, reached = 0;
+            for (size_t ci = 0; ci < cams.size(); ++ci) {
+                Settings s = test::tilerSettings(r);
+                s.msaa = msaa;
+                s.lights = 150;
+                s.depthBounds = "minmax";
+                s.overflow = "unbounded";
+                test::TestLab room(s, true);
+                room.set(s, lights, &cams[ci]);
+                TiledGpuRenderer* g = gpuOf(room.lab);
+                ASSERT_NE(g, nullptr);
+                const std::string what = std::string(r) + " msaa " + std::to_string(msaa) + " camera#" + std::to_string(ci);
+                g->setTransparentRange(false);
+                room.renderLists();
+                EXPECT_FALSE(g->usedTransparentRange()) << what;
+                ASSERT_NE(g->transparentTileLists(), nullptr) << what;
+                const binning::TileLists maxOnly = *g->transparentTileLists();
+                g->setTransparentRange(true);
+                room.renderLists();
+                EXPECT_TRUE(g->usedTransparentRange()) << what;
+                ASSERT_NE(g->transparentTileLists(), nullptr) << what;
+                const binning::TileLists range = *g->transparentTileLists();
+                ASSERT_EQ(range.count.size(), maxOnly.count.size()) << what;
+                for (uint32_t t = 0; t < range.count.size(); ++t) {
+                    auto a = range.list(t), b = maxOnly.list(t);
+                    std::set<uint32_t> bs(b.begin(), b.end());
+                    for (uint32_t id : a) EXPECT_TRUE(bs.count(id)) << what << " tile " << t << ": light " << id << " not in the max-only list";
+                    rangeRefs += a.size();
+                    maxOnlyRefs += b.size();
+                    if (a.empty() && !b.empty()) ++emptied;
+                    if (!a.empty()) ++reached;
+                }
+            }
+            std::printf("[ transp.  ] %-16s msaa %d: %llu of %llu max-only entries kept, %llu tiles emptied, %llu reached\n", r, msaa,
+                        (unsigned long long)rangeRefs, (unsigned long long)maxOnlyRefs, (unsigned long long)emptied,
+                        (unsigned long long)reached);
+            EXPECT_GT(reached, 0u) << r << " msaa " << msaa << ": the banner should reach some tiles";
+            EXPECT_GT(emptied, 0u) << r << " msaa " << msaa;
+            EXPECT_LT(rangeRefs, maxOnlyRefs) << r << " msaa " << msaa;
         }
     }
 }
