@@ -18,7 +18,10 @@
 #      bounds off / bitmask), tiled-gpu at 100k landscape lights by tile size, the culling split
 #      (gpu_tiling_fine_ms) at 16k-1M lights, a 1M clustered
 #      screenshot, the CPU binning benchmark (the AVX-512 row sweep on the machine's cores)
-#   7: stage 6 without the CPU benchmark (a short call), the screenshot at 1920x1080
+#   7: stage 6 without the CPU benchmark (a short call), the screenshot at 1920x1080; both start
+#      with session 9's A/B: 1M atrium lights r = 0.5 m, tiled-deferred / tiled-gpu, depth bounds
+#      minmax, transparent lists by the transparent fragments' range (TILELAB_TRANSPARENT_RANGE=1)
+#      or by the max bound only (=0), alternated twice
 #   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
@@ -46,6 +49,20 @@ bench_binning() {   # bench_binning CAP_S: issue 3's goal cases on this machine'
     --benchmark_min_time=0.2 --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
     --benchmark_out="$OUT/bench_binning.json" --benchmark_out_format=json > "$OUT/bench_binning.txt" 2>&1
   echo "bench_binning: rc=$?" >> "$OUT/log.txt"
+  pack
+}
+transparent_ab() {   # transparent_ab CAP_S: session 9's transparent lists by their own range, on / off, alternated
+  local t0=$SECONDS
+  for r in 1 2; do
+    for on in 1 0; do
+      TILELAB_TRANSPARENT_RANGE=$on timeout -s INT -k 5 $(( $1 / 4 )) $BIN --headless --sweep assets/sweeps/gpu-tiling.json \
+        --sweep-axis scene=atrium --sweep-axis lights=1000000 --sweep-axis light_radius=0.5 \
+        --sweep-axis renderer=tiled-deferred,tiled-gpu --sweep-axis depth_bounds=minmax \
+        --out "$OUT/transparent-range$on-round$r.csv" 2>>"$OUT/stderr.txt"
+      echo "transparent range=$on round $r: rc=$?" >> "$OUT/log.txt"
+    done
+  done
+  echo "transparent_ab: $((SECONDS - t0)) s" >> "$OUT/log.txt"
   pack
 }
 bench_split() {   # bench_split CAP_S: session 8's row pieces of heavy bands on and off, alternated 3 times
@@ -118,6 +135,7 @@ case "$STAGE" in
       --sweep-axis lights=1000000 --sweep-axis renderer=clustered --sweep-axis light_radius=0.5
     ;;
   6)
+    transparent_ab 70
     sweep 90 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis light_radius=0.1,0.2,0.3
@@ -135,7 +153,8 @@ case "$STAGE" in
     bench_binning 80
     bench_split 60
     ;;
-  7)   # stage 6 without the CPU benchmark, for a short call (< 200 s)
+  7)   # stage 6 without the CPU benchmark, for a short call (< 270 s)
+    transparent_ab 70
     sweep 80 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis light_radius=0.1,0.2,0.3
