@@ -283,16 +283,13 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
         if (!mRangeFbo) mRangeFbo = gl::makeFramebuffer(n + ": transparent depth range FBO (range + opaque depth)");
         glNamedFramebufferTexture(mRangeFbo.id(), GL_COLOR_ATTACHMENT0, mRangeTex.id(), 0);
         mRangeW = w, mRangeH = h, mRangeSamples = samples;
-        mRangeDepth = 0;
     }
-    const GLuint depth = depthTexture ? depthTexture : ctx.targets.hdrDepth();
-    if (depth != mRangeDepth) {
-        glNamedFramebufferTexture(mRangeFbo.id(), GL_DEPTH_ATTACHMENT, depth, 0);
-        mRangeDepth = depth;
-    }
-    GLint previous = 0;
-    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
-    glBindFramebuffer(GL_FRAMEBUFFER, mRangeFbo.id());
+    // (attached every frame: a depth texture recreated under the same name stays right)
+    glNamedFramebufferTexture(mRangeFbo.id(), GL_DEPTH_ATTACHMENT, depthTexture ? depthTexture : ctx.targets.hdrDepth(), 0);
+    GLint drawFbo = 0, readFbo = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
+    glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, mRangeFbo.id());
     const float cleared[4] = {-1e38f, -1e38f, 0.0f, 0.0f};   // (the reduce skips it)
     glClearNamedFramebufferfv(mRangeFbo.id(), GL_COLOR, 0, cleared);
     glEnable(GL_DEPTH_TEST);
@@ -306,7 +303,8 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
-    glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(drawFbo));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(readFbo));
     const gl::Program& p = samples > 1 ? mRangeMS : mRangeSS;
     glBindTextureUnit(TL_TEX_DEPTH, mRangeTex.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepthT.id());

@@ -209,7 +209,6 @@ private:
     gl::Texture mRangeTex;         // RG32F (MS with MSAA): per sample (max d, -min d) of transparent fragments
     gl::Framebuffer mRangeFbo;     // mRangeTex + the opaque depth (read only)
     int mRangeW = 0, mRangeH = 0, mRangeSamples = 0;
-    GLuint mRangeDepth = 0;        // the depth texture attached to mRangeFbo
     mutable binning::TileLists mTransparentListsCache;
     gl::ReadbackRing mReadback{std::string(name()) + ": stats readback"};
     bool mRendered = false;
