@@ -48,28 +48,31 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
     mNotice.clear();
     mNoticePrinted = false;
     // Candidate lists: tiled-gpu's culling on this renderer's own 16 px grid, unbounded. With
-    // depth_bounds minmax / bitmask they also cull by each tile's depth range in the G-buffer, so
-    // they run after the geometry pass; off: before it, from the light rects alone.
+    // depth_bounds minmax / bitmask they also cull by each tile's depth range in the G-buffer;
+    // with transparent surfaces a second set for them, culled by their own depth range per tile
+    // (whatever depth_bounds says: it needs the G-buffer's depth for the occlusion test). Either
+    // way they run after the geometry pass; else before it, from the light rects alone.
     const bool depthBounded = ctx.settings.depthBounds == "minmax" || ctx.settings.depthBounds == "bitmask";
+    const bool afterGeometry = depthBounded || (ctx.settings.transparency && ctx.scene.hasTransparent());
     auto candidates = [&](GLuint depthTexture) {
         Settings s = ctx.settings;
         s.tileSize = int(TL_DEFERRED_TILE);
         s.overflow = "unbounded";
         s.depthBounds = depthBounded ? ctx.settings.depthBounds : "off";
-        // With depth bounds, a second set without the min bound for the transparent pass.
         s.bounds = "sphere";   // conservative: the naive corner method would lose lights at the near plane
         FrameContext c{s, ctx.scene, ctx.targets, ctx.view, ctx.proj, ctx.eye, ctx.frameUbo, ctx.lightSsbo,
                        ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers};
+        mCandidates.setTransparentRangeAlways(true);
         mCandidates.cullOnly(c, depthTexture);
         // A capacity overflow only makes those tiles test all lights: the image loses nothing.
         ctx.stats.droppedRefs = 0;
         ctx.stats.saturatedTiles = 0;
     };
-    if (!depthBounded) candidates(0);
+    if (!afterGeometry) candidates(0);
     mGBuffer.ensure(ctx.targets);
     beginScenePasses(ctx);
     mGBuffer.geometryPass(ctx);
-    if (depthBounded) candidates(mGBuffer.depthTexture());
+    if (afterGeometry) candidates(mGBuffer.depthTexture());
     ctx.timers.shading.begin(ctx.frameIndex);
     {
         gl::DebugGroup c("tiled cull + shade (compute)");
@@ -95,8 +98,8 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
     }
     if (ctx.settings.transparency && ctx.scene.hasTransparent()) {
         // Transparent surfaces: tiled forward over the candidates (their light rects and, with
-        // depth bounds, the transparent fragments' depth range), not over every light: 1M lights
-        // stay affordable.
+        // the transparent set, the transparent fragments' depth range), not over every light:
+        // 1M lights stay affordable.
         glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.transparentHeaderBuffer());

@@ -7,8 +7,10 @@
 // sample once with all of its lights in fp32 and writes it once. The candidates per tile come
 // from tiled-gpu's culling (an inner TiledGpuRenderer, cullOnly: 16 px tiles, unbounded lists;
 // one or two levels, so 1M lights cost coarse tiles x lights, not tiles x lights; depth_bounds off:
-// from the light rects, before the G-buffer; minmax / bitmask: after the geometry pass, also culled
-// by each tile's depth range in the G-buffer depth, so far fewer candidates per tile);
+// from the light rects; minmax / bitmask: also culled by each tile's depth range in the G-buffer
+// depth, so far fewer candidates per tile; after the geometry pass when depth bounds are on or
+// the scene draws transparent surfaces, else before it); transparent surfaces get a second set,
+// culled by their own depth range per tile (TiledGpuRenderer.h), whatever depth_bounds says;
 // the compute pass then tests its tile's candidates against the tile's frustum and real depth range
 // (from the G-buffer) and shades. A tile whose candidate list ran past the list capacity (the
 // capacity grows from a delayed readback) tests all lights instead, so no light is ever lost.
@@ -17,10 +19,10 @@
 //   candidates); the count overlay and --dump-tiles show the candidate lists.
 //
 //   1. candidate lists          timers.tiling (tile_lights / tile_cull compute passes)
-//   2. g-buffer                 timers.depth (depth bounds on: before 1, which reads its depth)
-//   3. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image
-//   4. transparent              tiled forward over the candidate lists (depth bounds on: the
-//                               candidates' second set, max depth bound only), blended, inside
+//   2. g-buffer                 timers.depth (depth bounds or transparency on: before 1, which reads its depth)
+//   3. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image (the opaque set)
+//   4. transparent              tiled forward over the candidates' transparent set (their own depth
+//                               range; without the range programs and depth bounds: the opaque set), blended, inside
 //                               timers.shading; an overflowed list: all lights for that tile
 // MSAA: the compute pass reads the multisample G-buffer per sample and writes the hdr colour
 // through image2DMS, shading once per pixel where all samples are equal and per sample

@@ -156,11 +156,14 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mImportance = policy == binning::OverflowPolicy::Importance;
     mDepth = uint32_t(std::max(1, s.tileDepth));
     mDepthMode = parseDepthMode(s.depthBounds);
-    mTransparentLists = mDepthMode != TL_DEPTHB_OFF && s.transparency && ctx.scene.hasTransparent();
-    mTransparentRange = mTransparentLists && mTransparentRangeAllowed && mRangeDraw.valid() &&
-                        (ctx.targets.samples() > 1 ? mRangeMS.valid() : mRangeSS.valid());
+    // Transparent lists of their own: with depth bounds (the opaque lists are then not valid for
+    // them), or always when asked (tiled-deferred) and the range programs are there.
+    const bool transparent = s.transparency && ctx.scene.hasTransparent();
+    const bool rangeOk = mTransparentRangeAllowed && mRangeDraw.valid() &&
+                         (ctx.targets.samples() > 1 ? mRangeMS.valid() : mRangeSS.valid());
+    mTransparentRange = transparent && rangeOk && (mDepthMode != TL_DEPTHB_OFF || mTransparentRangeAlways);
+    mTransparentLists = mTransparentRange || (transparent && mDepthMode != TL_DEPTHB_OFF);
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
-    // Transparent lists exist only with depth bounds on, so with them off the opaque set is the only one.
     mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsAllowed;
     const uint32_t tiles = mGrid.tileCount();
     const std::string n = name();

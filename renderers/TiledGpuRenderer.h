@@ -114,6 +114,10 @@ public:
     // Test hook: off = transparent lists by the max bound only (also TILELAB_TRANSPARENT_RANGE=0).
     void setTransparentRange(bool on) { mTransparentRangeAllowed = on; }
     bool usedTransparentRange() const { return mTransparentRange; }   // in the last frame
+    // Transparent lists by their own range with depth bounds off too (tiled-deferred's
+    // candidates: its opaque pixels cull by depth in the compute pass anyway). The depth texture
+    // passed to cullOnly() must then be the opaque depth of the frame.
+    void setTransparentRangeAlways(bool on) { mTransparentRangeAlways = on; }
     // Synchronous readback of the last frame's transparent lists (as tileLists(); nullptr without
     // a second set).
     const binning::TileLists* transparentTileLists() const;
@@ -182,6 +186,7 @@ private:
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
     bool mTransparentRange = false;   // ... culled by the transparent fragments' depth range
     bool mTransparentRangeAllowed = true;
+    bool mTransparentRangeAlways = false;
     bool mTwoLevel = false;        // two-level culling this frame
     bool mRectCounts = false;      // exact per-tile counts from the rects this frame
     bool mRectCountsAllowed = true;
