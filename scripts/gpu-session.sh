@@ -20,7 +20,7 @@
 #      screenshot, the CPU binning benchmark (the AVX-512 row sweep on the machine's cores)
 #   7: stage 6 without the CPU benchmark (a short call), the screenshot at 1920x1080; both start
 #      with session 9's A/B: 1M atrium lights r = 0.5 m, tiled-deferred / tiled-gpu, depth bounds
-#      minmax, transparent lists by the transparent fragments' range (TILELAB_TRANSPARENT_RANGE=1)
+#      off / minmax (tiled-gpu off: no transparent set, a control), transparent lists by the transparent fragments' range (TILELAB_TRANSPARENT_RANGE=1)
 #      or by the max bound only (=0), alternated twice
 #   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
@@ -57,7 +57,7 @@ transparent_ab() {   # transparent_ab CAP_S: session 9's transparent lists by th
     for on in 1 0; do
       TILELAB_TRANSPARENT_RANGE=$on timeout -s INT -k 5 $(( $1 / 4 )) $BIN --headless --sweep assets/sweeps/gpu-tiling.json \
         --sweep-axis scene=atrium --sweep-axis lights=1000000 --sweep-axis light_radius=0.5 \
-        --sweep-axis renderer=tiled-deferred,tiled-gpu --sweep-axis depth_bounds=minmax \
+        --sweep-axis renderer=tiled-deferred,tiled-gpu --sweep-axis depth_bounds=off,minmax \
         --out "$OUT/transparent-range$on-round$r.csv" 2>>"$OUT/stderr.txt"
       echo "transparent range=$on round $r: rc=$?" >> "$OUT/log.txt"
     done
@@ -135,7 +135,7 @@ case "$STAGE" in
       --sweep-axis lights=1000000 --sweep-axis renderer=clustered --sweep-axis light_radius=0.5
     ;;
   6)
-    transparent_ab 70
+    transparent_ab 100
     sweep 90 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis light_radius=0.1,0.2,0.3
@@ -154,7 +154,7 @@ case "$STAGE" in
     bench_split 60
     ;;
   7)   # stage 6 without the CPU benchmark, for a short call (< 270 s)
-    transparent_ab 70
+    transparent_ab 100
     sweep 80 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis light_radius=0.1,0.2,0.3
