@@ -525,6 +525,7 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     if (mTransparentLists) bytes += mTransparent.headerBytes + mTransparent.indexBytes;
     if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes + mCoarse.countBytes + mCoarseTileBytes;
     if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepthBytes;
+    if (mTransparentRange) bytes += mTileDepthTBytes + size_t(mRangeW) * mRangeH * std::max(mRangeSamples, 1) * 8;
     ctx.stats.tileMemoryBytes = double(bytes);
     // The culling passes rebound the frame block and lights; shading needs them and the lists.
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
