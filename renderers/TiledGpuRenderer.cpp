@@ -293,6 +293,7 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
     glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, mRangeFbo.id());
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);   // (the clear and the draws need it)
     const float cleared[4] = {-1e38f, -1e38f, 0.0f, 0.0f};   // (the reduce skips it)
     glClearNamedFramebufferfv(mRangeFbo.id(), GL_COLOR, 0, cleared);
     glEnable(GL_DEPTH_TEST);
