@@ -125,13 +125,14 @@ std::string rendererNote(const Settings& s) {
         if (s.transparency)
             add(s.renderer == "deferred"
                     ? "transparent surfaces cannot live in the G-buffer: drawn afterwards with forward shading over all lights (in shading time)"
-                    : "transparent surfaces cannot live in the G-buffer: drawn afterwards with tiled forward shading over the candidate lists (in shading time)");
+                    : "transparent surfaces cannot live in the G-buffer: drawn afterwards with tiled forward shading over candidate lists of "
+                      "their own, culled by their per-tile depth range (in shading time)");
         if (s.msaa > 1) add("MSAA: per-sample shading on edge pixels only, per pixel elsewhere");
     }
     if (s.renderer == "tiled-deferred")
         add(std::string("tiled-deferred: 16 px tiles, candidate lists from tiled-gpu's culling, unbounded, exact sphere bounds (tile_size, "
                         "tile_depth, overflow and bounds do not apply); ") +
-            (s.depthBounds == "off" ? "depth_bounds off: candidates from the light rects alone"
+            (s.depthBounds == "off" ? "depth_bounds off: opaque candidates from the light rects alone"
                                     : "depth_bounds " + s.depthBounds + ": candidates culled by the G-buffer's tile depth ranges too") +
             "; the count overlay shows the candidates before the tile's exact depth-range test");
     if (s.renderer == "clustered") {
