@@ -97,8 +97,9 @@ public:
     GLuint tileHeaderBuffer() const override { return mRendered ? mOpaque.headers.id() : 0; }
     GLuint tileIndexBuffer() const override { return mRendered ? mOpaque.indices.id() : 0; }
     // The lists for transparent surfaces: the second set (the transparent fragments' depth
-    // range, or the max bound only) when depth bounds built one, else the opaque set (no depth
-    // bounds: valid for any surface). With a second set, not valid for opaque surfaces.
+    // range, or the max bound only) when the frame built one (depth bounds, or
+    // setTransparentRangeAlways), else the opaque set (no depth bounds: valid for any surface).
+    // A second set is not valid for opaque surfaces.
     GLuint transparentHeaderBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.headers.id() : mOpaque.headers.id(); }
     GLuint transparentIndexBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.indices.id() : mOpaque.indices.id(); }
 
