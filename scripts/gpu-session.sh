@@ -22,6 +22,7 @@
 #      with session 9's A/B: 1M atrium lights r = 0.5 m, tiled-deferred / tiled-gpu, depth bounds
 #      off / minmax (tiled-gpu off: no transparent set, a control), transparent lists by the transparent fragments' range (TILELAB_TRANSPARENT_RANGE=1)
 #      or by the max bound only (=0), alternated twice
+#   T: the transparent A/B and the 1M radius sweep only (< 220 s)
 #   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
@@ -165,6 +166,12 @@ case "$STAGE" in
     timeout 25 $BIN --headless --scene atrium --camera bench --renderer clustered --lights 1000000 --light-radius 0.2 \
       --width 1920 --height 1080 --frames 6 --screenshot "$OUT/clustered-1m-r0.2.png" --timings "$OUT/clustered-1m-r0.2.csv" 2>>"$OUT/stderr.txt"
     echo "screenshot: rc=$?" >> "$OUT/log.txt"; pack
+    ;;
+  T)   # session 9's short call (< 220 s): the transparent A/B, then the 1M radius sweep
+    transparent_ab 100
+    sweep 80 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
+      --sweep-axis light_radius=0.1,0.2,0.3
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
