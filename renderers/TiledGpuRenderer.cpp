@@ -289,10 +289,7 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     }
     // (attached every frame: a depth texture recreated under the same name stays right)
     glNamedFramebufferTexture(mRangeFbo.id(), GL_DEPTH_ATTACHMENT, depthTexture ? depthTexture : ctx.targets.hdrDepth(), 0);
-    GLint drawFbo = 0, readFbo = 0;
-    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
-    glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, mRangeFbo.id());
+    glBindFramebuffer(GL_FRAMEBUFFER, mRangeFbo.id());
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);   // (the clear and the draws need it)
     const float cleared[4] = {-1e38f, -1e38f, 0.0f, 0.0f};   // (the reduce skips it)
     glClearNamedFramebufferfv(mRangeFbo.id(), GL_COLOR, 0, cleared);
@@ -307,8 +304,9 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(drawFbo));
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(readFbo));
+    // Back to the frame's target (tiled-gpu shades into it next; tiled-deferred binds its own
+    // FBOs after the culling): no glGet of the old binding, a sync on threaded drivers.
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
     const gl::Program& p = samples > 1 ? mRangeMS : mRangeSS;
     glBindTextureUnit(TL_TEX_DEPTH, mRangeTex.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepthT.id());
