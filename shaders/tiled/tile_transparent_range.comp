@@ -7,8 +7,7 @@
 // transparent lists: a banner in front of a far wall no longer collects every light between
 // the eye and the wall.
 #include "tile_cull_common.glsl"
-
-layout(local_size_x = TL_DEPTH_GROUP_SIZE) in;
+#include "tile_reduce.glsl"
 
 #if TL_RANGE_MSAA
 layout(binding = 3) uniform sampler2DMS uRangeTex;   // TL_TEX_DEPTH (the range target)
@@ -16,31 +15,17 @@ layout(binding = 3) uniform sampler2DMS uRangeTex;   // TL_TEX_DEPTH (the range 
 layout(binding = 3) uniform sampler2D uRangeTex;
 #endif
 
-shared uint sMin, sMax;
-
 void main() {
-    const uint N = TL_DEPTH_GROUP_SIZE;
-    uint lid = gl_LocalInvocationID.x;
-    uvec2 tile = gl_WorkGroupID.xy;
-    uint t = tile.y * tilesX() + tile.x;
-    int S = int(uFrame.viewport.z);
-    ivec2 p0 = ivec2(tile) * S;
-    ivec2 size = min(p0 + ivec2(S), ivec2(uFrame.viewport.xy)) - p0;
 #if TL_RANGE_MSAA
-    int samples = textureSamples(uRangeTex);
+    TileSamples ts = tileSamples(textureSamples(uRangeTex));
 #else
-    int samples = 1;
+    TileSamples ts = tileSamples(1);
 #endif
-    uint n = uint(size.x * size.y * samples);
-    if (lid == 0u) {
-        sMin = TL_DEPTH_EMPTY;
-        sMax = 0u;
-    }
-    barrier();
+    beginRangeReduce();
     uint lmin = TL_DEPTH_EMPTY, lmax = 0u;
-    for (uint i = lid; i < n; i += N) {
-        int s = int(i) % samples, px = int(i) / samples;
-        ivec2 p = p0 + ivec2(px % size.x, px / size.x);
+    for (uint i = gl_LocalInvocationID.x; i < ts.count; i += TL_DEPTH_GROUP_SIZE) {
+        int s;
+        ivec2 p = tileSample(ts, i, s);
 #if TL_RANGE_MSAA
         vec2 v = texelFetch(uRangeTex, p, s).rg;
 #else
@@ -51,12 +36,6 @@ void main() {
         lmin = min(lmin, floatBitsToUint(max(-v.y, 0.0)));
         lmax = max(lmax, floatBitsToUint(max(v.x, 0.0)));
     }
-    atomicMin(sMin, lmin);
-    atomicMax(sMax, lmax);
-    barrier();
-    if (lid == 0u) {
-        bool empty = sMin > sMax;
-        tileDepth[t] = empty ? uvec4(TL_DEPTH_EMPTY, TL_DEPTH_EMPTY | 0x80000000u, 0u, 0u)
-                             : uvec4(sMin, sMax, 0xffffffffu, 0u);
-    }
+    joinRange(lmin, lmax);
+    if (gl_LocalInvocationID.x == 0u) tileDepth[ts.tile] = tileDepthRecord(lmin, lmax, 0xffffffffu);
 }
