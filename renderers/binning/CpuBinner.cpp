@@ -982,6 +982,7 @@ struct CpuBinner::Impl {
     // the total) and each chunk's write cursor per line (rowCursor), from rowCount.
     uint32_t chunkLineStarts(uint32_t chunks, uint32_t lines, uint32_t* lineStart);
     uint32_t visibleOfChunks(uint32_t chunks) const;
+    uint32_t* chunkCursors(Scratch& s, uint32_t c, uint32_t lines) const;
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, uint32_t chunk, Scratch& s,
                     uint32_t* bandCounts);
     void prepareLines(uint32_t lines, uint32_t tiles);
@@ -1705,6 +1706,17 @@ uint32_t CpuBinner::Impl::chunkLineStarts(uint32_t chunks, uint32_t lines, uint3
     return pos;
 }
 
+// Chunk c's write cursors (rowCursor's row), copied into the thread's scratch: neighbouring
+// chunks' cursors share cache lines, and on the 2-core VM of docs/RESULTS.md a line passed
+// between cores costs ~250 ns (with the cursors written in place, binFastRects' copy phase took
+// 2.5x longer on 2 threads than on 1).
+uint32_t* CpuBinner::Impl::chunkCursors(Scratch& s, uint32_t c, uint32_t lines) const
+{
+    growTo(s.cur, lines);
+    std::copy_n(rowCursor.data() + size_t(c) * lines, lines, s.cur.data());
+    return s.cur.data();
+}
+
 uint32_t CpuBinner::Impl::visibleOfChunks(uint32_t chunks) const
 {
     uint32_t visible = 0;
@@ -1744,7 +1756,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
-            uint32_t* cur = rowCursor.data() + size_t(c) * bands;
+            uint32_t* cur = chunkCursors(sc, c, bands);
             for (size_t e = split.begin(c); e < chunkEnd[c]; ++e)
                 for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
                     bandRects[cur[b]++] = rects[e];
@@ -1815,7 +1827,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
         // each row. Drop / Unbounded: each light's span per row is computed here, while its
         // record is hot, and stored with its id (the row passes then read only their entries).
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
-            uint32_t* cursor = rowCursor.data() + size_t(c) * rows;
+            uint32_t* cursor = chunkCursors(sc, c, rows);
             const size_t s0 = split.begin(c), s1 = chunkEnd[c];
             if (spansInA2) {
                 for (size_t s = s0; s < s1; ++s) {
