@@ -22,6 +22,7 @@
 #endif
 
 #include "SphereSoa.h"
+#include "ThreadChoice.h"
 #include "light_bounds.h"
 
 namespace tl::binning {
@@ -939,10 +940,17 @@ struct CpuBinner::Impl {
     std::vector<Candidate> cand;
     std::vector<glm::vec2> lineKq;           // per row boundary, see FrameCtx
 
+    ThreadChoice threadChoice;   // threads == 0: one thread or all, per frame (ThreadChoice.h)
+    bool choiceMade = false;     // startFast asked threadChoice: bin() records the time
+    int lastThreads = 1;         // threads the last fast bin() ran on
+
     int resolvedThreads() const
     {
         if (options.threads > 0) return options.threads;
-        return std::max(1, int(std::thread::hardware_concurrency()));
+        // (once: glibc reads /sys/devices/system/cpu/online on every call, ~20 us on the VM of
+        // docs/RESULTS.md -- a quarter of a 2000-light frame's binning)
+        static const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+        return cores;
     }
 
     void prepareOut(const FrameCtx& f, TileLists& out) const
@@ -1680,7 +1688,12 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
 
 CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count)
 {
-    const int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
+    int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
+    if (threads > 1 && options.threads == 0) {   // all cores only where that is faster here
+        choiceMade = true;
+        if (!threadChoice.next(count)) threads = 1;
+    }
+    lastThreads = threads;
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     // A few chunks per thread, so that a worker that wakes late still finds some, and whoever
     // is there takes them.
@@ -1884,6 +1897,7 @@ void CpuBinner::setOptions(const BinningOptions& options)
 const BinningOptions& CpuBinner::options() const { return mImpl->options; }
 double CpuBinner::lastMs() const { return mImpl->lastMs; }
 int CpuBinner::threadCount() const { return mImpl->resolvedThreads(); }
+int CpuBinner::lastThreads() const { return mImpl->options.variant == CpuTilerVariant::Thesis ? 1 : mImpl->lastThreads; }
 
 void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
                     const TileGrid& grid, TileLists& out)
@@ -1910,9 +1924,11 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     f.lineKq = mImpl->lineKq.data();
     f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);
     mImpl->prepareOut(f, out);
+    mImpl->choiceMade = false;
     if (mImpl->options.variant == CpuTilerVariant::Thesis) mImpl->binThesis(lightsWorld, f, out);
     else mImpl->binFast(lightsWorld, f, out);
     mImpl->lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (mImpl->choiceMade) mImpl->threadChoice.record(mImpl->lastMs);
 }
 
 }  // namespace tl::binning

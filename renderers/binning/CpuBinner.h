@@ -92,7 +92,8 @@ struct BinningOptions {
     OverflowPolicy overflow = OverflowPolicy::Drop;
     CpuTilerVariant variant = CpuTilerVariant::Fast;
     uint32_t tileDepth = 128;  // lights kept per tile (Drop/Importance), >= 1
-    int threads = 0;           // Fast only; 0 = all cores
+    int threads = 0;           // Fast only; 0 = all cores, or one thread where that is faster
+                               // on this machine, measured as it runs (ThreadChoice.h)
     // Sphere method: per tile row, narrow the x range to the sphere's real extent in that row,
     // so round lights do not fill squares. Exact maths, stays conservative. Not in the thesis
     // (it binned plain rects): compare the variants with it off, as the goals do. With it on,
@@ -115,7 +116,8 @@ public:
              const TileGrid& grid, TileLists& out);
 
     double lastMs() const;       // wall time of the last bin() call
-    int threadCount() const;     // threads the Fast variant uses
+    int threadCount() const;     // threads the Fast variant may use (the pool's size)
+    int lastThreads() const;     // threads the last bin() ran on (threads = 0: 1 or all)
 
 private:
     struct Impl;

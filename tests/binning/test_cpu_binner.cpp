@@ -10,6 +10,7 @@
 
 #include "BinningTestUtil.h"
 #include "CpuBinner.h"
+#include "ThreadChoice.h"
 
 using namespace tl::binning;
 using tl::binning::test::Scene;
@@ -403,6 +404,73 @@ TEST(CpuBinnerPool, LateWorkersAndMixedRegions)
         b.bin(s.lights, s.view, s.proj, g, l);
         ASSERT_TRUE(test::sameLists(rows ? refRows : refRects, l)) << "frame " << frame;
     }
+}
+
+// threads = 0: each frame on one thread or on all (ThreadChoice), the lists the same either way:
+// frame after frame, some after a pause (the workers asleep), every one equals a single-thread
+// binner's, and on a machine with several cores both modes ran (the first frames measure both).
+TEST(CpuBinnerPool, AdaptiveThreadsSameLists)
+{
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const Scene s = test::randomScene(4242, g, 3000);
+    for (bool rows : {false, true}) {
+        const TileLists ref = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, 16, rows, 1));
+        CpuBinner b;
+        b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, 16, rows, 0));
+        TileLists l;
+        std::set<int> used;
+        for (int frame = 0; frame < 80; ++frame) {
+            if (frame % 9 == 4) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            b.bin(s.lights, s.view, s.proj, g, l);
+            used.insert(b.lastThreads());
+            ASSERT_TRUE(test::sameLists(ref, l)) << "rows " << rows << " frame " << frame;
+        }
+        const int all = b.threadCount();
+        for (int t : used) EXPECT_TRUE(t == 1 || t == all) << t;
+        if (all > 1) {
+            EXPECT_EQ(used.size(), 2u);
+        }
+    }
+}
+
+// The policy alone, on made-up times: both modes measured first (a burst each, only its last
+// call counted), then the faster used, the other re-measured every PERIOD calls, and a change in
+// the times followed; light-count classes apart.
+TEST(ThreadChoicePolicy, MeasuresBothThenUsesTheFaster)
+{
+    ThreadChoice c;
+    auto call = [&](size_t lights, double serialMs, double parallelMs) {
+        const bool all = c.next(lights);
+        c.record(all ? parallelMs : serialMs);
+        return all;
+    };
+    // The first burst: all threads, only the third call counted.
+    EXPECT_TRUE(c.next(3000)); c.record(50.0);
+    EXPECT_TRUE(c.next(3000)); c.record(50.0);
+    EXPECT_TRUE(c.next(3000)); c.record(2.0);
+    EXPECT_DOUBLE_EQ(c.parallelMs(3000), 2.0);
+    // Then one thread, the same way.
+    for (int i = 0; i < int(ThreadChoice::BURST); ++i) EXPECT_FALSE(call(3000, 1.0, 2.0));
+    EXPECT_DOUBLE_EQ(c.serialMs(3000), 1.0);
+    // One thread is faster: used, except for a burst of all threads every PERIOD calls.
+    int parallel = 0;
+    const int calls = 4 * int(ThreadChoice::PERIOD);
+    for (int i = 0; i < calls; ++i) parallel += call(3000, 1.0, 2.0);
+    EXPECT_EQ(parallel, 4 * int(ThreadChoice::BURST));
+    // All threads become faster (e.g. frames now come back to back): the next re-measurement
+    // finds it, and from then on all threads are used but for the bursts of one thread.
+    for (int i = 0; i < int(ThreadChoice::PERIOD) + int(ThreadChoice::BURST); ++i) call(3000, 1.0, 0.5);
+    EXPECT_DOUBLE_EQ(c.parallelMs(3000), 0.5);
+    int serial = 0;
+    for (int i = 0; i < calls; ++i) serial += !call(3000, 1.0, 0.5);
+    EXPECT_EQ(serial, 4 * int(ThreadChoice::BURST));
+    // The mode in use follows its times smoothly.
+    for (int i = 0; i < 20; ++i) call(3000, 1.0, 0.7);
+    EXPECT_GT(c.parallelMs(3000), 0.69);
+    EXPECT_LT(c.parallelMs(3000), 0.7);
+    // Another class of light counts starts over.
+    EXPECT_TRUE(c.next(100000));
+    EXPECT_DOUBLE_EQ(c.serialMs(100000), 0.0);
 }
 
 TEST(CpuBinner, BuffersReusedAcrossFrames)
