@@ -32,7 +32,8 @@ std::string num(double v) {
 // The stats part of a CSV row: name and accessor, in column order.
 struct StatCol { const char* name; double FrameStats::*member; };
 const StatCol STAT_COLS[] = {
-    {"cpu_tiling_ms", &FrameStats::cpuTilingMs},   {"upload_ms", &FrameStats::uploadMs},
+    {"cpu_tiling_ms", &FrameStats::cpuTilingMs},   {"cpu_tiling_threads", &FrameStats::cpuTilingThreads},
+    {"upload_ms", &FrameStats::uploadMs},
     {"gpu_tiling_ms", &FrameStats::gpuTilingMs},   {"gpu_tiling_fine_ms", &FrameStats::gpuTilingFineMs},
     {"depth_prepass_ms", &FrameStats::depthPrepassMs},
     {"shading_ms", &FrameStats::shadingMs},        {"gpu_frame_ms", &FrameStats::gpuFrameMs},

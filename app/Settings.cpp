@@ -43,7 +43,7 @@ std::vector<SettingsField> makeFields() {
         F("cluster_slices", clusterSlices, "Clustered", "clustered: depth slices per screen tile, spaced exponentially from the near to the far plane", 1, 64, {}, false, true),
         F("cluster_near", clusterNear, "Clustered", "clustered: view distance where the first depth slice ends (m); the other slices are exponential from there to the far plane, so they are finer where the geometry is (0 = all slices exponential from the near plane)", 0, 100000, {}, false, true),
         F("cluster_builder", clusterBuilder, "Clustered", "clustered: who assigns lights to clusters: compute shader, or the CPU core (reads the occupancy back: a stall)", 0, 0, {"gpu", "cpu"}, false, true),
-        F("cpu_threads", cpuThreads, "Tiling", "Threads of the fast CPU tiler (0 = all cores)", 0, 256),
+        F("cpu_threads", cpuThreads, "Tiling", "Threads of the fast CPU tiler (0 = all cores, or one where that is faster)", 0, 256),
         F("width", width, "Quality", "Render width in pixels", 16, 16384, {}, false, true),
         F("height", height, "Quality", "Render height in pixels", 16, 16384, {}, false, true),
         F("msaa", msaa, "Quality", "MSAA samples (1, 2, 4, 8)", 1, 8, {}, false, true),

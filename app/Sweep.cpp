@@ -95,7 +95,7 @@ const TimingCol LAST_COLS[] = {
     {"visible_lights", &FrameStats::visibleLights},   {"max_tile_lights", &FrameStats::maxTileLights},
     {"mean_tile_lights", &FrameStats::meanTileLights}, {"saturated_tiles", &FrameStats::saturatedTiles},
     {"dropped_refs", &FrameStats::droppedRefs},        {"upload_bytes", &FrameStats::uploadBytes},
-    {"tile_memory_bytes", &FrameStats::tileMemoryBytes},
+    {"tile_memory_bytes", &FrameStats::tileMemoryBytes}, {"cpu_tiling_threads", &FrameStats::cpuTilingThreads},
 };
 
 bool isAxis(const SweepSpec& spec, const std::string& key) {

@@ -13,6 +13,7 @@ struct FrameStats {
     static constexpr double NA = std::numeric_limits<double>::quiet_NaN();
     uint64_t frame = 0;
     double cpuTilingMs = NA;      // CPU binning
+    double cpuTilingThreads = NA; //   threads it ran on (cpu_threads 0: one or all, per frame)
     double uploadMs = NA;         // CPU time spent uploading tile lists
     double gpuTilingMs = NA;      // compute culling dispatch
     double gpuTilingFineMs = NA;  //   of it, the per-tile list passes (tiled-gpu, tiled-deferred; the

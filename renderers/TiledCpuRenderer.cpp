@@ -52,6 +52,7 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
     auto t0 = Clock::now();
     mBinner.bin(ctx.lightsWorld, ctx.view, ctx.proj, grid, mLists);
     ctx.stats.cpuTilingMs = msSince(t0);
+    ctx.stats.cpuTilingThreads = mBinner.lastThreads();
     ctx.stats.visibleLights = mLists.visibleLights;
     ctx.stats.maxTileLights = mLists.maxCount();
     ctx.stats.meanTileLights = mLists.meanCount();

@@ -27,7 +27,7 @@ from collections import OrderedDict
 # Columns that are measurements or identity, not settings (see app/Sweep.cpp, sweepColumns()).
 STAT_COLUMNS = {
     "warmup_frames", "same_as_row", "fps", "visible_lights", "max_tile_lights", "mean_tile_lights", "saturated_tiles",
-    "dropped_refs", "upload_bytes", "tile_memory_bytes", "error_mean", "error_max", "error_pixels",
+    "dropped_refs", "upload_bytes", "tile_memory_bytes", "cpu_tiling_threads", "error_mean", "error_max", "error_pixels",
     "gpu", "driver", "build",
 }
 # Settings that are the axes of a table or never split tables.
