@@ -175,6 +175,9 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
 #define TL_SPHERE_AVX512 1
 // 16 lights per step (callers check __builtin_cpu_supports("avx512f")): the same operations as
 // sphereVec4 lane for lane, on 512-bit vectors. Sphere16 holds the per-lane results.
+// (The tile-rect tail repeats sphereVec4's on purpose: a shared template without the avx512f
+// target gets its 16-lane ops lowered to SSE before it is inlined here -- GCC 12 lowers vector
+// ops per function, early -- and rects16Avx512 grew from 2.8 to 8.6 KB when tried, session 10.)
 typedef float V16 __attribute__((vector_size(64)));
 typedef int32_t M16 __attribute__((vector_size(64)));
 struct Sphere16 {
