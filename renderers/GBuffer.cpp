@@ -129,61 +129,6 @@ void GBuffer::geometryPass(FrameContext& ctx) {
     ctx.timers.depth.end();
 }
 
-bool GBuffer::transparentLayerPass(FrameContext& ctx) {
-    if (!ctx.settings.transparency || !ctx.scene.hasTransparent() || mSamples != 1) return false;
-    const gl::Program& p = mGeometry.get();
-    if (!p.valid()) return false;
-    gl::DebugGroup g("transparent front layer (g-buffer of the front-most transparent fragments)");
-    if (!mLayerFbo || mLayerW != mWidth || mLayerH != mHeight) {
-        auto make = [&](gl::Texture& tex, GLenum format, const char* name) {
-            tex = gl::makeTexture(GL_TEXTURE_2D, name);
-            glTextureStorage2D(tex.id(), 1, format, mWidth, mHeight);
-            glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-            glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-        };
-        make(mLayerAlbedoSpec, GL_RGBA16F, "transparent layer albedo + specular");
-        make(mLayerNormal, GL_RG16, "transparent layer normal (octahedral)");
-        make(mLayerDepthShininess, GL_RG32F, "transparent layer depth + shininess");
-        make(mLayerDepthStencil, GL_DEPTH32F_STENCIL8, "transparent layer depth test (opaque depth, then the layer's)");
-        make(mLayerLit, GL_RGBA16F, "transparent layer lit colour (tiled-deferred compute)");
-        mLayerFbo = gl::makeFramebuffer("transparent layer FBO");
-        glNamedFramebufferTexture(mLayerFbo.id(), GL_COLOR_ATTACHMENT0, mLayerAlbedoSpec.id(), 0);
-        glNamedFramebufferTexture(mLayerFbo.id(), GL_COLOR_ATTACHMENT1, mLayerNormal.id(), 0);
-        glNamedFramebufferTexture(mLayerFbo.id(), GL_COLOR_ATTACHMENT2, mLayerDepthShininess.id(), 0);
-        glNamedFramebufferTexture(mLayerFbo.id(), GL_DEPTH_STENCIL_ATTACHMENT, mLayerDepthStencil.id(), 0);
-        const GLenum bufs[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-        glNamedFramebufferDrawBuffers(mLayerFbo.id(), 3, bufs);
-        mLayerW = mWidth, mLayerH = mHeight;
-        if (glCheckNamedFramebufferStatus(mLayerFbo.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            mLayerFbo = gl::Framebuffer();
-            return false;
-        }
-    }
-    // The opaque depth, so the layer holds only transparent fragments in front of it.
-    glCopyImageSubData(mDepthStencil.id(), GL_TEXTURE_2D, 0, 0, 0, 0, mLayerDepthStencil.id(), GL_TEXTURE_2D, 0, 0, 0, 0,
-                       mWidth, mHeight, 1);
-    glBindFramebuffer(GL_FRAMEBUFFER, mLayerFbo.id());
-    restoreDefaultState();
-    const float zero[4] = {0, 0, 0, 0};
-    const float farDepth[4] = {1, 0, 0, 0};
-    glClearNamedFramebufferfv(mLayerFbo.id(), GL_COLOR, 0, zero);
-    glClearNamedFramebufferfv(mLayerFbo.id(), GL_COLOR, 1, zero);
-    glClearNamedFramebufferfv(mLayerFbo.id(), GL_COLOR, 2, farDepth);
-    p.use();
-    ctx.scene.draw(DrawClass::Transparent, ctx.eye);
-    return true;
-}
-
-void GBuffer::bindLayerTextures() const {
-    GLuint tex[3] = {mLayerAlbedoSpec.id(), mLayerNormal.id(), mLayerDepthShininess.id()};
-    glBindTextures(TL_TEX_GBUFFER_ALBEDO_SPEC, 3, tex);
-}
-
-void GBuffer::bindLayerForShading() const {
-    GLuint tex[2] = {mLayerDepthShininess.id(), mLayerLit.id()};
-    glBindTextures(TL_TEX_LAYER_DEPTH, 2, tex);
-}
-
 void GBuffer::msaaPrepass(FrameContext&) {
     glBindFramebuffer(GL_FRAMEBUFFER, mLightFbo.id());
     bindTextures();

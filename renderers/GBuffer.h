@@ -11,8 +11,6 @@
 //                     (shaders/deferred/gbuffer.frag); timed as ctx.timers.depth
 //     msaa prepass    MSAA only: centre depths into the lighting depth (centre_depth.frag),
 //                     then stencil 1 where a pixel's samples differ (edge_mask.frag)
-//     transparent layer  tiled-deferred, MSAA 1: the front-most transparent fragment per pixel in a
-//                     second G-buffer (transparentLayerPass), shaded by its compute pass
 //     transparent     forward shading over ALL lights (forward/forward.frag; tiled-deferred passes its
 //                     tiled forward program over its candidate lists instead), blended back to
 //                     front, depth-tested against the G-buffer depth: transparent surfaces
@@ -70,17 +68,6 @@ public:
     void transparentPass(FrameContext& ctx, const gl::Program* program = nullptr);
     // Binds the three G-buffer textures to TL_TEX_GBUFFER_*.
     void bindTextures() const;
-    // MSAA 1 only (tiled-deferred): the front-most transparent fragment of every pixel, in a
-    // second G-buffer of the same layout (the "layer"; depth 1 where no transparent surface is
-    // in front of the opaque one): the transparent draws through the geometry program, depth-
-    // tested against a copy of the opaque depth, with depth writes. A compute pass can then shade
-    // that layer like the opaque G-buffer (into layerLit()), and the final transparent pass
-    // takes the lit colour for the fragments that are the layer and shades only those behind.
-    // Returns false (nothing drawn) without transparency, at MSAA > 1 or without the program.
-    bool transparentLayerPass(FrameContext& ctx);
-    void bindLayerTextures() const;        // the layer's three textures to TL_TEX_GBUFFER_*
-    void bindLayerForShading() const;      // its depth + lit colour to TL_TEX_LAYER_DEPTH / _LIT
-    GLuint layerLit() const { return mLayerLit.id(); }
     GLuint lightingFbo() const { return mLightFbo.id(); }
     GLuint hdrColor() const { return mHdrColor; }
     GLuint depthTexture() const { return mDepthStencil.id(); }   // the geometry pass's depth (window z)
@@ -94,9 +81,6 @@ private:
     LazyProgram mGeometry, mCentreDepth, mEdge, mForward;
     gl::Texture mAlbedoSpec, mNormal, mDepthShininess, mDepthStencil, mLightDepth;
     gl::Framebuffer mGFbo, mLightFbo, mTransparentFbo;
-    gl::Texture mLayerAlbedoSpec, mLayerNormal, mLayerDepthShininess, mLayerDepthStencil, mLayerLit;
-    gl::Framebuffer mLayerFbo;
-    int mLayerW = 0, mLayerH = 0;
     gl::VertexArray mEmptyVao;
 };
 

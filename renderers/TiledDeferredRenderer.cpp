@@ -1,8 +1,6 @@
 #include "TiledDeferredRenderer.h"
 
 #include <cstdio>
-#include <cstdlib>
-#include <string>
 
 #include "gpu_shared.h"
 #include "../shaders/deferred/deferred_shared.h"
@@ -17,10 +15,7 @@ TiledDeferredRenderer::TiledDeferredRenderer()
                    {{"TL_GBUFFER_MS", "1"}}),
       mTransparentShade("tiled-deferred: transparent (tiled forward over the candidate lists)",
                         {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/tiled_forward.frag"}},
-                        {{"TL_TILE_LAYOUT_TEX3D", "0"}, {"TL_OVERFLOW_ALL_LIGHTS", "1"}}),
-      mTransparentShadeLayer("tiled-deferred: transparent (its front layer from the compute pass, the rest tiled forward)",
-                             {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/tiled_forward.frag"}},
-                             {{"TL_TILE_LAYOUT_TEX3D", "0"}, {"TL_OVERFLOW_ALL_LIGHTS", "1"}, {"TL_TRANSPARENT_LAYER", "1"}}) {
+                        {{"TL_TILE_LAYOUT_TEX3D", "0"}, {"TL_OVERFLOW_ALL_LIGHTS", "1"}}) {
     glGetIntegerv(GL_MAX_IMAGE_SAMPLES, &mMaxImageSamples);
 }
 
@@ -30,14 +25,12 @@ bool TiledDeferredRenderer::reloadShaders(bool force) {
     r |= mCullShade.reload(force);
     r |= mCullShadeMs.reload(force);
     r |= mTransparentShade.reload(force);
-    r |= mTransparentShadeLayer.reload(force);
     return r;
 }
 
 std::string TiledDeferredRenderer::shaderErrors() const {
     std::string e = mNotice.empty() ? "" : mNotice + "\n";
-    return e + mCandidates.shaderErrors() + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error() + mTransparentShade.error() +
-           mTransparentShadeLayer.error();
+    return e + mCandidates.shaderErrors() + mGBuffer.errors() + mCullShade.error() + mCullShadeMs.error() + mTransparentShade.error();
 }
 
 void TiledDeferredRenderer::render(FrameContext& ctx) {
@@ -81,54 +74,37 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
     mGBuffer.geometryPass(ctx);
     if (afterGeometry) candidates(mGBuffer.depthTexture());
     ctx.timers.shading.begin(ctx.frameIndex);
-    const gl::Program& p = samples > 1 ? mCullShadeMs.get() : mCullShade.get();
-    // The compute pass over one G-buffer (its textures bound) and one candidate set, into `hdr`.
-    auto cullShade = [&](GLuint headers, GLuint indices, GLuint hdr) {
-        glm::mat4 inv = inverseViewProj(ctx);
-        p.use();
-        glProgramUniformMatrix4fv(p.id(), TL_LOC_INV_VIEW_PROJ, 1, GL_FALSE, &inv[0][0]);
-        glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, headers);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, indices);
-        glBindImageTexture(TL_IMG_HDR, hdr, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
-        GLuint gx = (GLuint(ctx.targets.width()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
-        GLuint gy = (GLuint(ctx.targets.height()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
-        glDispatchCompute(gx, gy, 1);
-        glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
-        glBindImageTexture(TL_IMG_HDR, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
-    };
-    if (p.valid()) {
+    {
         gl::DebugGroup c("tiled cull + shade (compute)");
-        mGBuffer.bindTextures();
-        // The opaque candidates (the transparent set, when there is one, is culled by the
-        // transparent fragments' depths: not valid for opaque pixels).
-        cullShade(mCandidates.tileHeaderBuffer(), mCandidates.tileIndexBuffer(), mGBuffer.hdrColor());
+        const gl::Program& p = samples > 1 ? mCullShadeMs.get() : mCullShade.get();
+        if (p.valid()) {
+            glm::mat4 inv = inverseViewProj(ctx);
+            p.use();
+            glProgramUniformMatrix4fv(p.id(), TL_LOC_INV_VIEW_PROJ, 1, GL_FALSE, &inv[0][0]);
+            mGBuffer.bindTextures();
+            glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
+            // The opaque candidates (the transparent set, when there is one, is culled by the
+            // transparent fragments' depths: not valid for opaque pixels).
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.tileHeaderBuffer());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.tileIndexBuffer());
+            glBindImageTexture(TL_IMG_HDR, mGBuffer.hdrColor(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+            GLuint gx = (GLuint(ctx.targets.width()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
+            GLuint gy = (GLuint(ctx.targets.height()) + TL_DEFERRED_TILE - 1) / TL_DEFERRED_TILE;
+            glDispatchCompute(gx, gy, 1);
+            glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+            glBindImageTexture(TL_IMG_HDR, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA16F);
+        }
     }
-    mUsedLayer = false;
     if (ctx.settings.transparency && ctx.scene.hasTransparent()) {
         // Transparent surfaces: tiled forward over the candidates (their light rects and, with
         // the transparent set, the transparent fragments' depth range), not over every light:
-        // 1M lights stay affordable. At MSAA 1 the front-most transparent fragment of each pixel
-        // is shaded by the compute pass first (a layer G-buffer), so the fragment pass loops
-        // only for the fragments behind it.
-        static const bool layerAllowed = [] {
-            const char* e = std::getenv("TILELAB_TRANSPARENT_LAYER");
-            return !(e && std::string(e) == "0");
-        }();
-        const gl::Program& layerShade = mTransparentShadeLayer.get();
-        if (layerAllowed && p.valid() && layerShade.valid() && mGBuffer.transparentLayerPass(ctx)) {
-            gl::DebugGroup c("transparent front layer: cull + shade (compute)");
-            mGBuffer.bindLayerTextures();
-            cullShade(mCandidates.transparentHeaderBuffer(), mCandidates.transparentIndexBuffer(), mGBuffer.layerLit());
-            mGBuffer.bindLayerForShading();
-            mUsedLayer = true;
-        }
+        // 1M lights stay affordable.
         glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_LIGHTS, ctx.lightSsbo);
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mCandidates.transparentHeaderBuffer());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mCandidates.transparentIndexBuffer());
-        mGBuffer.transparentPass(ctx, mUsedLayer ? &layerShade : &mTransparentShade.get());
+        mGBuffer.transparentPass(ctx, &mTransparentShade.get());
     }
     restoreDefaultState();
     ctx.timers.shading.end();

@@ -21,14 +21,9 @@
 //   1. candidate lists          timers.tiling (tile_lights / tile_cull compute passes)
 //   2. g-buffer                 timers.depth (depth bounds or transparency on: before 1, which reads its depth)
 //   3. cull + shade (compute)   timers.shading, writes the hdr colour as an rgba16f image (the opaque set)
-//   4. transparent layer        MSAA 1: the front-most transparent fragment per pixel into a second
-//                               G-buffer (GBuffer::transparentLayerPass), shaded by the compute pass of
-//                               3 over the transparent set into an rgba16f image; TILELAB_TRANSPARENT_LAYER=0:
-//                               off (A/B). On the H100 a fragment light loop costs ~30x a compute one.
-//   5. transparent              tiled forward over the candidates' transparent set (their own depth
+//   4. transparent              tiled forward over the candidates' transparent set (their own depth
 //                               range; without the range programs and depth bounds: the opaque set), blended, inside
-//                               timers.shading; an overflowed list: all lights for that tile; with 4, the
-//                               layer's fragments take its lit colour and only those behind loop
+//                               timers.shading; an overflowed list: all lights for that tile
 // MSAA: the compute pass reads the multisample G-buffer per sample and writes the hdr colour
 // through image2DMS, shading once per pixel where all samples are equal and per sample
 // elsewhere. Where the driver cannot store to multisample images (GL_MAX_IMAGE_SAMPLES below
@@ -52,13 +47,11 @@ public:
     GLuint tileHeaderBuffer() const override { return mCandidates.tileHeaderBuffer(); }
     GLuint tileIndexBuffer() const override { return mCandidates.tileIndexBuffer(); }
     TiledGpuRenderer& candidates() { return mCandidates; }   // tests: thresholds, guards
-    bool usedTransparentLayer() const { return mUsedLayer; } // the last frame shaded its front layer in compute
 
 private:
     TiledGpuRenderer mCandidates{TiledGpuRenderer::Mode::Ordered};
     GBuffer mGBuffer;
-    LazyProgram mCullShade, mCullShadeMs, mTransparentShade, mTransparentShadeLayer;
-    bool mUsedLayer = false;
+    LazyProgram mCullShade, mCullShadeMs, mTransparentShade;
     GLint mMaxImageSamples = 0;
     std::string mNotice;          // why the last frame was refused, empty when it rendered
     bool mNoticePrinted = false;

@@ -12,10 +12,6 @@ TL_NAMESPACE_BEGIN
 TL_CONST uint TL_TEX_GBUFFER_ALBEDO_SPEC = 5u;    // RGBA16F: linear albedo rgb, specular
 TL_CONST uint TL_TEX_GBUFFER_NORMAL = 6u;         // RG16: octahedral world normal, * 0.5 + 0.5
 TL_CONST uint TL_TEX_GBUFFER_DEPTH_SHININESS = 7u; // RG32F: window depth at the shading point, shininess
-// tiled-deferred's transparent front layer (MSAA 1): the final transparent pass reads
-TL_CONST uint TL_TEX_LAYER_DEPTH = 8u;             //   the layer's RG32F depth + shininess (x: the front-most
-                                                   //   transparent fragment's gl_FragCoord.z, 1 = none)
-TL_CONST uint TL_TEX_LAYER_LIT = 9u;               //   RGBA16F: its colour, shaded by the compute pass
 
 // Image unit of the hdr colour written by the tiled-deferred compute pass.
 TL_CONST uint TL_IMG_HDR = 0u;

@@ -97,36 +97,6 @@ INSTANTIATE_TEST_SUITE_P(Deferred, DeferredMatchesForward,
                              return n;
                          });
 
-// tiled-deferred's transparent front layer (MSAA 1): the compute pass shades every pixel's
-// front-most transparent fragment, the fragment pass only those behind it. With two overlapping
-// banners the image is still forward's, the layer path ran, and the banner behind shows (the
-// image differs from the one-banner room where they overlap).
-TEST(Deferred, TiledDeferredTransparentLayerAndBehindIt) {
-    Settings s = base(true);
-    s.lights = 300;
-    const auto lights = test::roomLights(300, 23, 1.0f, 3.0f);
-    auto image = [&](const char* renderer, int banners, bool* usedLayer) {
-        s.renderer = renderer;
-        test::TestLab t(s, false);
-        t.lab.useScene(test::makeTestRoom(banners));
-        t.lab.useLights(lights);
-        std::vector<uint8_t> img = t.renderImage();
-        EXPECT_EQ(t.lab.shaderErrors(), "") << renderer;
-        if (usedLayer) {
-            auto* r = dynamic_cast<TiledDeferredRenderer*>(&t.lab.renderer());
-            *usedLayer = r && r->usedTransparentLayer();
-        }
-        return img;
-    };
-    const std::vector<uint8_t> want = image("forward", 2, nullptr);
-    bool used = false;
-    const std::vector<uint8_t> got = image("tiled-deferred", 2, &used);
-    EXPECT_TRUE(used);
-    const auto d = test::diffImages(want, got, 1);
-    EXPECT_EQ(d.differing, 0) << "max diff " << d.maxDiff;
-    EXPECT_GT(test::diffImages(image("forward", 1, nullptr), want, 1).differing, 100);
-}
-
 // Transparency really goes through the forward pass: turning it off changes the image.
 TEST(Deferred, TransparentPassDrawsBanner) {
     Settings s = base(true);
