@@ -91,8 +91,9 @@ inline std::unique_ptr<SceneData> makePlaneScene(float size, glm::vec4 color, fl
 
 // A small enclosed room (floor, walls, a few pillars) with an alpha-blended banner:
 // enough depth complexity and transparency to test renderers against forward, cheap
-// enough for llvmpipe with MSAA.
-inline std::unique_ptr<SceneData> makeTestRoom() {
+// enough for llvmpipe with MSAA. banners = 2: a second one (green) behind the first, overlapping
+// it on screen from the bench camera (transparent fragments behind transparent fragments).
+inline std::unique_ptr<SceneData> makeTestRoom(int banners = 1) {
     auto s = std::make_unique<SceneData>();
     s->name = "test-room";
     Material stone;
@@ -102,7 +103,9 @@ inline std::unique_ptr<SceneData> makeTestRoom() {
     banner.baseColor = glm::vec4(0.8f, 0.1f, 0.1f, 0.6f);
     banner.alphaMode = AlphaMode::Blend;
     banner.doubleSided = true;
-    s->materials = {stone, banner};
+    Material banner2 = banner;
+    banner2.baseColor = glm::vec4(0.1f, 0.7f, 0.2f, 0.5f);
+    s->materials = {stone, banner, banner2};
     MeshBuilder mb(*s);
     mb.begin(0);
     mb.patch({-10, 0, 10}, {20, 0, 0}, {0, 0, -20}, 8, 8, 2.0f);     // floor, facing +y
@@ -117,6 +120,12 @@ inline std::unique_ptr<SceneData> makeTestRoom() {
     glm::mat4 id(1.0f);
     addBatch(*s, room, std::span<const glm::mat4>(&id, 1));
     addBatch(*s, ban, std::span<const glm::mat4>(&id, 1));
+    if (banners > 1) {
+        mb.begin(2);
+        mb.patch({-1, 0.5f, 0}, {6, 0, 0}, {0, 3.0f, 0}, 4, 4, 1.0f);   // behind the first, shifted right
+        uint32_t ban2 = mb.end();
+        addBatch(*s, ban2, std::span<const glm::mat4>(&id, 1));
+    }
     computeSceneBounds(*s);
     s->floorY = 0;
     s->nearPlane = 0.1f;

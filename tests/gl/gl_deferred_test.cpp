@@ -97,6 +97,30 @@ INSTANTIATE_TEST_SUITE_P(Deferred, DeferredMatchesForward,
                              return n;
                          });
 
+// Transparent fragments behind transparent fragments: with two overlapping banners every
+// deferred renderer still gives forward's image, and the banner behind shows (the image differs
+// from the one-banner room where they overlap).
+TEST(Deferred, OverlappingBannersMatchForward) {
+    Settings s = base(true);
+    s.lights = 300;
+    const auto lights = test::roomLights(300, 23, 1.0f, 3.0f);
+    auto image = [&](const char* renderer, int banners) {
+        s.renderer = renderer;
+        test::TestLab t(s, false);
+        t.lab.useScene(test::makeTestRoom(banners));
+        t.lab.useLights(lights);
+        std::vector<uint8_t> img = t.renderImage();
+        EXPECT_EQ(t.lab.shaderErrors(), "") << renderer;
+        return img;
+    };
+    const std::vector<uint8_t> want = image("forward", 2);
+    for (const char* r : {"deferred", "tiled-deferred", "tiled-gpu", "clustered"}) {
+        const auto d = test::diffImages(want, image(r, 2), 1);
+        EXPECT_EQ(d.differing, 0) << r << ": max diff " << d.maxDiff;
+    }
+    EXPECT_GT(test::diffImages(image("forward", 1), want, 1).differing, 100);
+}
+
 // Transparency really goes through the forward pass: turning it off changes the image.
 TEST(Deferred, TransparentPassDrawsBanner) {
     Settings s = base(true);
