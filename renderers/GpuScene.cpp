@@ -89,6 +89,7 @@ GpuScene::GpuScene(const SceneData& s) : mData(&s) {
         Batch b{p.firstIndex, p.indexCount, db.firstInstance, db.instanceCount, p.baseVertex, p.material, wb.center()};
         bool blend = s.materials[p.material].alphaMode == AlphaMode::Blend;
         (blend ? mTransparent : mOpaque).push_back(b);
+        if (blend) mTransparentBounds.extend(wb);
     }
     // Opaque: group by material to cut state changes.
     std::stable_sort(mOpaque.begin(), mOpaque.end(), [](const Batch& a, const Batch& b) { return a.material < b.material; });

@@ -24,6 +24,7 @@ public:
     // Transparent batches are drawn back to front from eye (sorted by bounds centre).
     void draw(DrawClass cls, const glm::vec3& eye) const;
     bool hasTransparent() const { return !mTransparent.empty(); }
+    const Aabb& transparentBounds() const { return mTransparentBounds; }   // world space, of every transparent batch
     const SceneData& data() const { return *mData; }
     uint64_t gpuBytes() const { return mBytes; }
 
@@ -42,6 +43,7 @@ private:
     std::vector<gl::Texture> mTextures;
     gl::Texture mWhite;
     std::vector<Batch> mOpaque, mTransparent;
+    Aabb mTransparentBounds;
     std::vector<GLuint> mMaterialBase, mMaterialNormal;
     std::vector<bool> mMaterialCull;
     uint64_t mBytes = 0;

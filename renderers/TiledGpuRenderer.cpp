@@ -78,6 +78,7 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     mTileDepthTBytes = 16;
     // Benchmark hook: TILELAB_TRANSPARENT_RANGE=0 culls the transparent lists by the max bound only.
     if (const char* e = std::getenv("TILELAB_TRANSPARENT_RANGE")) mTransparentRangeAllowed = std::string(e) != "0";
+    if (const char* e = std::getenv("TILELAB_TRANSPARENT_CELLS")) mTransparentCellsAllowed = std::string(e) != "0";
     mCoarse.headers = gl::makeBuffer(n + ": coarse tile headers", 16, nullptr, 0);
     mCoarse.headerBytes = 16;
     mCoarse.indices = gl::makeBuffer(n + ": coarse tile light indices", 16, nullptr, 0);
@@ -270,7 +271,10 @@ void TiledGpuRenderer::depthBounds(FrameContext& ctx, GLuint depthTexture) {
     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
 }
 
-uint32_t TiledGpuRenderer::transparentDepthMode() const { return mTransparentRange ? TL_DEPTHB_MINMAX : TL_DEPTHB_MAX_ONLY; }
+uint32_t TiledGpuRenderer::transparentDepthMode() const {
+    if (!mTransparentRange) return TL_DEPTHB_MAX_ONLY;
+    return mTransparentCellsAllowed ? TL_DEPTHB_BITMASK : TL_DEPTHB_MINMAX;
+}
 
 // The transparent fragments' view-distance range per tile (see the header): the transparent
 // draws into mRangeTex under the opaque depth test, then one workgroup per tile reduces it.
@@ -289,6 +293,10 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     }
     // (attached every frame: a depth texture recreated under the same name stays right)
     glNamedFramebufferTexture(mRangeFbo.id(), GL_DEPTH_ATTACHMENT, depthTexture ? depthTexture : ctx.targets.hdrDepth(), 0);
+    // The tiles' log-depth cells, marked by the draws below.
+    gl::growBuffer(mTransparentCells, mTransparentCellsBytes, size_t(mGrid.tileCount()) * 4, (n + ": transparent depth cells").c_str());
+    gl::clearBufferWords(mTransparentCells.id(), size_t(mGrid.tileCount()) * 4);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TRANSPARENT_CELLS, mTransparentCells.id());
     glBindFramebuffer(GL_FRAMEBUFFER, mRangeFbo.id());
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);   // (the clear and the draws need it)
     const float cleared[4] = {-1e38f, -1e38f, 0.0f, 0.0f};   // (the reduce skips it)
@@ -298,6 +306,19 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     glDepthMask(GL_FALSE);
     glEnable(GL_BLEND);
     glBlendEquation(GL_MAX);
+    // The cells' interval: the view distances of the transparent geometry's bounding box.
+    const Aabb& tb = ctx.scene.transparentBounds();
+    float dLo = 3.0e38f, dHi = 0.0f;
+    for (int c = 0; c < 8; ++c) {
+        const glm::vec3 p((c & 1) ? tb.max.x : tb.min.x, (c & 2) ? tb.max.y : tb.min.y, (c & 4) ? tb.max.z : tb.min.z);
+        const float d = -(ctx.view * glm::vec4(p, 1.0f)).z;
+        dLo = std::min(dLo, d), dHi = std::max(dHi, d);
+    }
+    // (the box's corners bound its points' view distance; a box reaching behind the eye: from
+    // a small fraction of the far end; never an empty or inverted interval)
+    dHi = std::max(dHi, 1e-3f);
+    dLo = std::clamp(dLo, dHi * 1e-4f, dHi * 0.999f);
+    glProgramUniform2f(mRangeDraw.id(), TL_LOC_CELL_RANGE, dLo, dHi);
     mRangeDraw.use();
     ctx.scene.draw(DrawClass::Transparent, ctx.eye);
     glBlendEquation(GL_FUNC_ADD);
@@ -308,6 +329,8 @@ void TiledGpuRenderer::transparentRange(FrameContext& ctx, GLuint depthTexture) 
     // FBOs after the culling): no glGet of the old binding, a sync on threaded drivers.
     glBindFramebuffer(GL_FRAMEBUFFER, ctx.targets.hdrFbo());
     const gl::Program& p = samples > 1 ? mRangeMS : mRangeSS;
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);   // (the draws' cell marks, for the reduce)
+    glProgramUniform2f(p.id(), TL_LOC_CELL_RANGE, dLo, dHi);
     glBindTextureUnit(TL_TEX_DEPTH, mRangeTex.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepthT.id());
     p.use();
@@ -524,7 +547,7 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     if (mTransparentLists) bytes += mTransparent.headerBytes + mTransparent.indexBytes;
     if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes + mCoarse.countBytes + mCoarseTileBytes;
     if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepthBytes;
-    if (mTransparentRange) bytes += mTileDepthTBytes + size_t(mRangeW) * mRangeH * std::max(mRangeSamples, 1) * 8;
+    if (mTransparentRange) bytes += mTileDepthTBytes + mTransparentCellsBytes + size_t(mRangeW) * mRangeH * std::max(mRangeSamples, 1) * 8;
     ctx.stats.tileMemoryBytes = double(bytes);
     // The culling passes rebound the frame block and lights; shading needs them and the lists.
     glBindBufferBase(GL_UNIFORM_BUFFER, TL_UBO_FRAME, ctx.frameUbo);

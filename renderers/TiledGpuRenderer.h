@@ -34,7 +34,10 @@
 // MAX-blended (d, -d) target under the opaque depth test (transparent_range.frag) and reduced
 // per tile (tile_transparent_range.comp) to the view-distance range of the transparent
 // fragments, and the transparent lists keep the lights whose depth interval meets that range
-// (minmax test; a tile without transparent fragments: an empty list). A banner in front of a
+// and its cells (the same draws mark which of 32 log-depth cells of [near, far] the tile's
+// transparent fragments lie in, log_cells.glsl; the reduce makes them the tile's 32-cell mask:
+// the bitmask test, so a light between two banners of a tile is left out; a tile without
+// transparent fragments: an empty list). A banner in front of a
 // far wall then collects the lights around the banner, not every light between the eye and the
 // wall. Without the range programs (or with TILELAB_TRANSPARENT_RANGE=0, for A/B runs) the
 // transparent lists fall back to the max bound only ([near, opaque zmax]; a tile without opaque
@@ -115,6 +118,8 @@ public:
     // Test hook: off = transparent lists by the max bound only (also TILELAB_TRANSPARENT_RANGE=0).
     void setTransparentRange(bool on) { mTransparentRangeAllowed = on; }
     bool usedTransparentRange() const { return mTransparentRange; }   // in the last frame
+    // Test hook: off = the range without its depth cells (minmax test; also TILELAB_TRANSPARENT_CELLS=0).
+    void setTransparentCells(bool on) { mTransparentCellsAllowed = on; }
     // Transparent lists by their own range with depth bounds off too (tiled-deferred's
     // candidates: its opaque pixels cull by depth in the compute pass anyway). The depth texture
     // passed to cullOnly() must then be the opaque depth of the frame.
@@ -187,6 +192,7 @@ private:
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
     bool mTransparentRange = false;   // ... culled by the transparent fragments' depth range
     bool mTransparentRangeAllowed = true;
+    bool mTransparentCellsAllowed = true;
     bool mTransparentRangeAlways = false;
     bool mTwoLevel = false;        // two-level culling this frame
     bool mRectCounts = false;      // exact per-tile counts from the rects this frame
@@ -212,6 +218,8 @@ private:
     size_t mTileDepthBytes = 0;
     gl::Buffer mTileDepthT;        // the same for the transparent fragments (transparentRange)
     size_t mTileDepthTBytes = 0;
+    gl::Buffer mTransparentCells;  // per tile: the log-depth cells of its transparent fragments (log_cells.glsl)
+    size_t mTransparentCellsBytes = 0;
     gl::Texture mRangeTex;         // RG32F (MS with MSAA): per sample (max d, -min d) of transparent fragments
     gl::Framebuffer mRangeFbo;     // mRangeTex + the opaque depth (read only)
     int mRangeW = 0, mRangeH = 0, mRangeSamples = 0;

@@ -15,6 +15,8 @@ TL_CONST uint TL_SSBO_COARSE_HEADERS = 7u; // two-level: per coarse tile (offset
 TL_CONST uint TL_SSBO_COARSE_INDICES = 8u; // two-level: coarse tiles' light lists (ascending ids)
 TL_CONST uint TL_SSBO_LIGHT_RECORDS = 12u; // ordered tiler: per light uvec4 record (tile_lights.comp)
 TL_CONST uint TL_SSBO_RECT_COUNTS = 13u;   // ordered tiler: per tile 2D difference of the light rects (tile_rect_counts.comp)
+TL_CONST uint TL_SSBO_TRANSPARENT_CELLS = 14u; // per tile: which of 32 log-depth cells its transparent fragments lie in
+TL_CONST uint TL_LOG_CELLS = 32u;              //   (transparent_range.frag; tile_transparent_range.comp makes the tile's mask)
 // The per-tile depth bounds (gpu_shared.h's TL_SSBO_TILE_DEPTH, slot 3) hold
 // vec4(zmin, zmax, uintBitsToFloat(geometry mask), 0): view distances; zmin > zmax = no geometry.
 
@@ -40,6 +42,7 @@ TL_CONST int TL_LOC_COARSE_GRID = 7;       // uvec2: coarse tiles in x and y
 TL_CONST int TL_LOC_COARSE_CHUNKS = 10;    // two-level: light chunks per coarse tile
 TL_CONST int TL_LOC_RECT_COUNTS = 11;      // uint: 1 = per-tile counts from the light rects (depth bounds off)
 TL_CONST int TL_LOC_RECT_AXIS = 12;        // tile_rect_counts.comp: 0 = scan the rows, 1 = the columns
+TL_CONST int TL_LOC_CELL_RANGE = 13;       // vec2: the view-distance interval the log-depth cells divide (log_cells.glsl)
 
 // Depth bounds modes of the cull shaders (uDepthMode).
 TL_CONST uint TL_DEPTHB_OFF = 0u;

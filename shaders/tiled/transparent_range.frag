@@ -7,11 +7,22 @@
 // light that reaches a shaded transparent fragment has its depth interval over [min d, max d].
 // tile_transparent_range.comp reduces it per tile. No alpha test: BLEND materials never
 // discard, and a fragment more only widens the range.
+// Also marks the log-depth cells (log_cells.glsl) the fragment's depth spans over its pixel
+// (d +- fwidth(d), which covers its samples too) in its tile's word of transparentCells.
 #include "material.glsl"
+#include "log_cells.glsl"
 
 layout(location = 0) out vec2 oRange;
+
+layout(std430, binding = 14) buffer TransparentCellsBlock { uint transparentCells[]; };   // TL_SSBO_TRANSPARENT_CELLS
 
 void main() {
     float d = -(uFrame.view * vec4(vIn.worldPos, 1.0)).z;
     oRange = vec2(d, -d);
+    float e = fwidth(d) + 1e-3 * abs(d);
+    uint c0 = logCell(d - e), c1 = logCell(d + e);
+    uint m = (c1 >= 31u ? 0xffffffffu : (1u << (c1 + 1u)) - 1u) & ~((1u << c0) - 1u);
+    uvec2 tile = uvec2(gl_FragCoord.xy) / uFrame.viewport.z;
+    uint t = tile.y * uFrame.viewport.w + tile.x;
+    if ((transparentCells[t] & m) != m) atomicOr(transparentCells[t], m);   // (most fragments find their bits set)
 }

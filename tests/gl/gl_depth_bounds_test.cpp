@@ -246,6 +246,59 @@ TEST(DepthBounds, TransparentListsByTheirOwnRange) {
     }
 }
 
+// The transparent fragments' depth cells (log_cells.glsl): in the room with two overlapping
+// banners, small lights between them are in the range of the tiles both cover but touch
+// neither. With the cells the lists are per tile subsets of the range-only lists, strictly
+// fewer in all, and the image still equals forward (MSAA 1 and 4, both tilers).
+TEST(DepthBounds, TransparentCellsLeaveOutLightsBetweenBanners) {
+    const auto lights = test::roomLights(400, 31, 0.2f, 0.6f);
+    for (int msaa : {1, 4}) {
+        Settings f = test::tilerSettings("forward");
+        f.msaa = msaa;
+        f.lights = 400;
+        test::TestLab ref(f, false);
+        ref.lab.useScene(test::makeTestRoom(2));
+        ref.lab.useLights(lights);
+        const std::vector<uint8_t> want = ref.renderImage();
+        for (const char* r : {"tiled-gpu", "tiled-gpu-atomic"}) {
+            const std::string what = std::string(r) + " msaa " + std::to_string(msaa);
+            Settings s = test::tilerSettings(r);
+            s.msaa = msaa;
+            s.lights = 400;
+            s.depthBounds = "minmax";
+            s.overflow = "unbounded";
+            test::TestLab t(s, false);
+            t.lab.useScene(test::makeTestRoom(2));
+            t.lab.useLights(lights);
+            TiledGpuRenderer* g = gpuOf(t.lab);
+            ASSERT_NE(g, nullptr);
+            g->setTransparentCells(false);
+            t.renderLists();
+            ASSERT_TRUE(g->usedTransparentRange()) << what;
+            ASSERT_NE(g->transparentTileLists(), nullptr) << what;
+            const binning::TileLists rangeOnly = *g->transparentTileLists();
+            g->setTransparentCells(true);
+            const std::vector<uint8_t> got = t.renderImage();
+            ASSERT_NE(g->transparentTileLists(), nullptr) << what;
+            const binning::TileLists cells = *g->transparentTileLists();
+            uint64_t cellRefs = 0, rangeRefs = 0;
+            ASSERT_EQ(cells.count.size(), rangeOnly.count.size()) << what;
+            for (uint32_t i = 0; i < cells.count.size(); ++i) {
+                auto a = cells.list(i), b = rangeOnly.list(i);
+                std::set<uint32_t> bs(b.begin(), b.end());
+                for (uint32_t id : a) EXPECT_TRUE(bs.count(id)) << what << " tile " << i << ": light " << id << " not in the range-only list";
+                cellRefs += a.size();
+                rangeRefs += b.size();
+            }
+            std::printf("[ cells    ] %-16s msaa %d: %llu of %llu range-only entries kept\n", r, msaa,
+                        (unsigned long long)cellRefs, (unsigned long long)rangeRefs);
+            EXPECT_LT(cellRefs, rangeRefs) << what;
+            const auto d = test::diffImages(want, got, 1);
+            EXPECT_EQ(d.differing, 0) << what << ": max diff " << d.maxDiff;
+        }
+    }
+}
+
 // Two levels against one level: identical lists (sets, order, offsets, dropped counts).
 TEST(TwoLevel, ListsIdenticalToOneLevel) {
     Settings s = test::tilerSettings("tiled-gpu");
