@@ -165,7 +165,13 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mTransparentRange = transparent && rangeOk && (mDepthMode != TL_DEPTHB_OFF || mTransparentRangeAlways);
     mTransparentLists = mTransparentRange || (transparent && mDepthMode != TL_DEPTHB_OFF);
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
-    mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsAllowed;
+    // The light rects' exact counts pay for their difference grid and two scans where they save
+    // work: unbounded lists (no count pass) and tiles that saturate (the fill stops at the depth).
+    // Drop lists that did not saturate in the last frame read back (the landscape) go without:
+    // there the fill tests every candidate anyway (H100, landscape 100k lights: 0.386 -> 0.367 ms
+    // at 16 px, 0.306 -> 0.270 ms at 32 px; the atrium keeps them: 0.458 -> 0.224 ms).
+    const bool countsPay = mUnbounded || !mSaturationKnown || mLastSaturated > 0;
+    mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsAllowed && countsPay;
     const uint32_t tiles = mGrid.tileCount();
     const std::string n = name();
     const bool cursors = mUnbounded && mMode == Mode::Atomic;
@@ -526,6 +532,8 @@ void TiledGpuRenderer::collectReadback(FrameContext& ctx) {
         ctx.stats.meanTileLights = tiles ? double(sum) / tiles : 0.0;
         ctx.stats.saturatedTiles = double(saturated);
         ctx.stats.droppedRefs = double(dropped);
+        mLastSaturated = unbounded ? 0 : saturated;
+        mSaturationKnown = true;
         // Totals (unclamped) written by the scans: capacity growth of each unbounded set.
         mCoarse.wantCapacity = std::max(mCoarse.wantCapacity, w[4 + 1]);
         if (unbounded) {

@@ -113,6 +113,8 @@ public:
     uint32_t twoLevelThreshold() const { return mTwoLevelThreshold; }
     bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
     // Test hook: off = count the hits by testing every candidate (the path depth bounds use).
+    // (allowed: used with depth bounds off where they pay -- unbounded lists, or some tile of the
+    // last frame read back saturated; configure() says why)
     void setRectCounts(bool on) { mRectCountsAllowed = on; }
     bool usedRectCounts() const { return mRectCounts; }   // in the last frame
     // Test hook: off = transparent lists by the max bound only (also TILELAB_TRANSPARENT_RANGE=0).
@@ -193,6 +195,8 @@ private:
     bool mTransparentRange = false;   // ... culled by the transparent fragments' depth range
     bool mTransparentRangeAllowed = true;
     bool mTransparentCellsAllowed = true;
+    uint32_t mLastSaturated = 0;      // saturated tiles of the last frame read back
+    bool mSaturationKnown = false;
     bool mTransparentRangeAlways = false;
     bool mTwoLevel = false;        // two-level culling this frame
     bool mRectCounts = false;      // exact per-tile counts from the rects this frame
