@@ -35,6 +35,33 @@ namespace {
 
 TiledGpuRenderer* gpuOf(Lab& lab) { return dynamic_cast<TiledGpuRenderer*>(&lab.renderer()); }
 
+// Every tile's list in `sub` is a subset of its list in `super` (`superName` in the messages).
+// Adds the entries to subRefs / superRefs; counts tiles `sub` emptied and tiles it reaches.
+// A GPU tiler's settings for the transparent-list tests: depth bounds minmax, unbounded lists.
+Settings transparentListSettings(const char* renderer, int msaa, int lights) {
+    Settings s = test::tilerSettings(renderer);
+    s.msaa = msaa;
+    s.lights = lights;
+    s.depthBounds = "minmax";
+    s.overflow = "unbounded";
+    return s;
+}
+
+struct SubsetCounts { uint64_t subRefs = 0, superRefs = 0, emptied = 0, reached = 0; };
+void expectSubsetLists(const binning::TileLists& sub, const binning::TileLists& super, const char* superName,
+                       const std::string& what, SubsetCounts& n) {
+    ASSERT_EQ(sub.count.size(), super.count.size()) << what;
+    for (uint32_t t = 0; t < sub.count.size(); ++t) {
+        auto a = sub.list(t), b = super.list(t);
+        std::set<uint32_t> bs(b.begin(), b.end());
+        for (uint32_t id : a) EXPECT_TRUE(bs.count(id)) << what << " tile " << t << ": light " << id << " not in the " << superName << " list";
+        n.subRefs += a.size();
+        n.superRefs += b.size();
+        if (a.empty() && !b.empty()) ++n.emptied;
+        if (!a.empty()) ++n.reached;
+    }
+}
+
 // Entries of `gpu` missing from `cpu` (per tile), ignoring lights near a tile edge; `removed`:
 // CPU entries the GPU does not have.
 struct SubsetCheck {
@@ -203,13 +230,9 @@ TEST(DepthBounds, TransparentListsByTheirOwnRange) {
     auto cams = test::roomCameras(7, 1);
     for (int msaa : {1, 4}) {
         for (const char* r : {"tiled-gpu", "tiled-gpu-atomic"}) {
-            uint64_t rangeRefs = 0, maxOnlyRefs = 0, emptied = 0, reached = 0;
+            SubsetCounts n;
             for (size_t ci = 0; ci < cams.size(); ++ci) {
-                Settings s = test::tilerSettings(r);
-                s.msaa = msaa;
-                s.lights = 150;
-                s.depthBounds = "minmax";
-                s.overflow = "unbounded";
+                const Settings s = transparentListSettings(r, msaa, 150);
                 test::TestLab room(s, true);
                 room.set(s, lights, &cams[ci]);
                 TiledGpuRenderer* g = gpuOf(room.lab);
@@ -225,23 +248,14 @@ TEST(DepthBounds, TransparentListsByTheirOwnRange) {
                 EXPECT_TRUE(g->usedTransparentRange()) << what;
                 ASSERT_NE(g->transparentTileLists(), nullptr) << what;
                 const binning::TileLists range = *g->transparentTileLists();
-                ASSERT_EQ(range.count.size(), maxOnly.count.size()) << what;
-                for (uint32_t t = 0; t < range.count.size(); ++t) {
-                    auto a = range.list(t), b = maxOnly.list(t);
-                    std::set<uint32_t> bs(b.begin(), b.end());
-                    for (uint32_t id : a) EXPECT_TRUE(bs.count(id)) << what << " tile " << t << ": light " << id << " not in the max-only list";
-                    rangeRefs += a.size();
-                    maxOnlyRefs += b.size();
-                    if (a.empty() && !b.empty()) ++emptied;
-                    if (!a.empty()) ++reached;
-                }
+                expectSubsetLists(range, maxOnly, "max-only", what, n);
             }
             std::printf("[ transp.  ] %-16s msaa %d: %llu of %llu max-only entries kept, %llu tiles emptied, %llu reached\n", r, msaa,
-                        (unsigned long long)rangeRefs, (unsigned long long)maxOnlyRefs, (unsigned long long)emptied,
-                        (unsigned long long)reached);
-            EXPECT_GT(reached, 0u) << r << " msaa " << msaa << ": the banner should reach some tiles";
-            EXPECT_GT(emptied, 0u) << r << " msaa " << msaa;
-            EXPECT_LT(rangeRefs, maxOnlyRefs) << r << " msaa " << msaa;
+                        (unsigned long long)n.subRefs, (unsigned long long)n.superRefs, (unsigned long long)n.emptied,
+                        (unsigned long long)n.reached);
+            EXPECT_GT(n.reached, 0u) << r << " msaa " << msaa << ": the banner should reach some tiles";
+            EXPECT_GT(n.emptied, 0u) << r << " msaa " << msaa;
+            EXPECT_LT(n.subRefs, n.superRefs) << r << " msaa " << msaa;
         }
     }
 }
@@ -262,12 +276,7 @@ TEST(DepthBounds, TransparentCellsLeaveOutLightsBetweenBanners) {
         const std::vector<uint8_t> want = ref.renderImage();
         for (const char* r : {"tiled-gpu", "tiled-gpu-atomic"}) {
             const std::string what = std::string(r) + " msaa " + std::to_string(msaa);
-            Settings s = test::tilerSettings(r);
-            s.msaa = msaa;
-            s.lights = 400;
-            s.depthBounds = "minmax";
-            s.overflow = "unbounded";
-            test::TestLab t(s, false);
+            test::TestLab t(transparentListSettings(r, msaa, 400), false);
             t.lab.useScene(test::makeTestRoom(2));
             t.lab.useLights(lights);
             TiledGpuRenderer* g = gpuOf(t.lab);
@@ -281,18 +290,11 @@ TEST(DepthBounds, TransparentCellsLeaveOutLightsBetweenBanners) {
             const std::vector<uint8_t> got = t.renderImage();
             ASSERT_NE(g->transparentTileLists(), nullptr) << what;
             const binning::TileLists cells = *g->transparentTileLists();
-            uint64_t cellRefs = 0, rangeRefs = 0;
-            ASSERT_EQ(cells.count.size(), rangeOnly.count.size()) << what;
-            for (uint32_t i = 0; i < cells.count.size(); ++i) {
-                auto a = cells.list(i), b = rangeOnly.list(i);
-                std::set<uint32_t> bs(b.begin(), b.end());
-                for (uint32_t id : a) EXPECT_TRUE(bs.count(id)) << what << " tile " << i << ": light " << id << " not in the range-only list";
-                cellRefs += a.size();
-                rangeRefs += b.size();
-            }
+            SubsetCounts n;
+            expectSubsetLists(cells, rangeOnly, "range-only", what, n);
             std::printf("[ cells    ] %-16s msaa %d: %llu of %llu range-only entries kept\n", r, msaa,
-                        (unsigned long long)cellRefs, (unsigned long long)rangeRefs);
-            EXPECT_LT(cellRefs, rangeRefs) << what;
+                        (unsigned long long)n.subRefs, (unsigned long long)n.superRefs);
+            EXPECT_LT(n.subRefs, n.superRefs) << what;
             const auto d = test::diffImages(want, got, 1);
             EXPECT_EQ(d.differing, 0) << what << ": max diff " << d.maxDiff;
         }
