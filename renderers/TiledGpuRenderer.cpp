@@ -88,7 +88,7 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
     if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
     // Benchmark hook: TILELAB_RECT_COUNTS=0 counts by testing every candidate (the A/B baseline).
-    if (const char* e = std::getenv("TILELAB_RECT_COUNTS")) mRectCountsAllowed = std::string(e) != "0";
+    if (const char* e = std::getenv("TILELAB_RECT_COUNTS")) mRectCountsMode = std::string(e) == "0" ? -1 : std::string(e) == "1" ? 1 : 0;
 }
 
 TiledGpuRenderer::~TiledGpuRenderer() = default;
@@ -166,12 +166,14 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mTransparentLists = mTransparentRange || (transparent && mDepthMode != TL_DEPTHB_OFF);
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
     // The light rects' exact counts pay for their difference grid and two scans where they save
-    // work: unbounded lists (no count pass) and tiles that saturate (the fill stops at the depth).
-    // Drop lists that did not saturate in the last frame read back (the landscape) go without:
-    // there the fill tests every candidate anyway (H100, landscape 100k lights: 0.386 -> 0.367 ms
-    // at 16 px, 0.306 -> 0.270 ms at 32 px; the atrium keeps them: 0.458 -> 0.224 ms).
-    const bool countsPay = mUnbounded || !mSaturationKnown || mLastSaturated > 0;
-    mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsAllowed && countsPay;
+    // work: unbounded lists (no count pass) and frames where nearly every tile saturates (each
+    // fill stops at the depth). Measured on the H100 (docs/RESULTS.md, session 10), 100k lights:
+    // the atrium (every tile saturated) 0.458 -> 0.224 ms with them; the landscape (54-58 % of
+    // the tiles saturated) 0.367 -> 0.386 ms at 16 px, 0.270 -> 0.306 ms at 32 px; at 1M lights
+    // (all saturated) both gain 1.6-2.8x; below ~2 % saturated they cost 0-15 %. So: with
+    // unbounded lists, or when >= 90 % of the tiles saturated in the last frame read back.
+    const bool countsPay = mUnbounded || !mSaturationKnown || mLastSaturatedShare >= 0.9;
+    mRectCounts = mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && mRectCountsMode >= 0 && (mRectCountsMode > 0 || countsPay);
     const uint32_t tiles = mGrid.tileCount();
     const std::string n = name();
     const bool cursors = mUnbounded && mMode == Mode::Atomic;
@@ -532,7 +534,7 @@ void TiledGpuRenderer::collectReadback(FrameContext& ctx) {
         ctx.stats.meanTileLights = tiles ? double(sum) / tiles : 0.0;
         ctx.stats.saturatedTiles = double(saturated);
         ctx.stats.droppedRefs = double(dropped);
-        mLastSaturated = unbounded ? 0 : saturated;
+        mLastSaturatedShare = unbounded || tiles == 0 ? 0.0 : double(saturated) / tiles;
         mSaturationKnown = true;
         // Totals (unclamped) written by the scans: capacity growth of each unbounded set.
         mCoarse.wantCapacity = std::max(mCoarse.wantCapacity, w[4 + 1]);

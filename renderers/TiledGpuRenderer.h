@@ -113,9 +113,10 @@ public:
     uint32_t twoLevelThreshold() const { return mTwoLevelThreshold; }
     bool usedTwoLevel() const { return mTwoLevel; }   // in the last frame
     // Test hook: off = count the hits by testing every candidate (the path depth bounds use).
-    // (allowed: used with depth bounds off where they pay -- unbounded lists, or some tile of the
-    // last frame read back saturated; configure() says why)
-    void setRectCounts(bool on) { mRectCountsAllowed = on; }
+    // Test hook: on = always (with depth bounds off), off = never; by default (and with
+    // TILELAB_RECT_COUNTS unset) where they pay: unbounded lists, or >= 90 % of the tiles of the
+    // last frame read back saturated (configure() says why). TILELAB_RECT_COUNTS=1 / 0: on / off.
+    void setRectCounts(bool on) { mRectCountsMode = on ? 1 : -1; }
     bool usedRectCounts() const { return mRectCounts; }   // in the last frame
     // Test hook: off = transparent lists by the max bound only (also TILELAB_TRANSPARENT_RANGE=0).
     void setTransparentRange(bool on) { mTransparentRangeAllowed = on; }
@@ -195,12 +196,12 @@ private:
     bool mTransparentRange = false;   // ... culled by the transparent fragments' depth range
     bool mTransparentRangeAllowed = true;
     bool mTransparentCellsAllowed = true;
-    uint32_t mLastSaturated = 0;      // saturated tiles of the last frame read back
+    double mLastSaturatedShare = 0;   // share of the tiles saturated in the last frame read back
     bool mSaturationKnown = false;
     bool mTransparentRangeAlways = false;
     bool mTwoLevel = false;        // two-level culling this frame
     bool mRectCounts = false;      // exact per-tile counts from the rects this frame
-    bool mRectCountsAllowed = true;
+    int mRectCountsMode = 0;          // -1 never, 0 where they pay, 1 always
     uint32_t mTwoLevelThreshold = TWO_LEVEL_THRESHOLD;
     uint32_t mGuardWords = 0, mCapacityLimit = 0;
     uint64_t mSyncKey = ~uint64_t(0);   // what the unbounded capacities were last synced for

@@ -301,22 +301,24 @@ TEST(DepthBounds, TransparentCellsLeaveOutLightsBetweenBanners) {
     }
 }
 
-// The rect counts only where they pay: drop lists whose tiles do not saturate go without them
-// once a frame's stats are back (the lists are the same either way: RectCountsGiveTheTestedLists);
-// saturating drop lists and unbounded lists keep them.
+// The rect counts only where they pay: drop lists whose tiles do not nearly all saturate go
+// without them once a frame's stats are back (the lists are the same either way:
+// RectCountsGiveTheTestedLists); drop lists saturating (almost) every tile and unbounded lists
+// keep them.
 TEST(TwoLevel, RectCountsOnlyWhereTheyPay) {
     Settings s = test::tilerSettings("tiled-gpu");
     s.lights = 3000;
     auto lights = test::roomLights(3000, 41, 0.3f, 1.0f);
     test::TestLab room(s, true);
     struct Case { const char* overflow; int depth; bool want; };
-    for (const Case& c : {Case{"drop", 4096, false}, Case{"drop", 4, true}, Case{"unbounded", 4096, true}}) {
+    for (const Case& c : {Case{"drop", 4096, false}, Case{"drop", 1, true}, Case{"unbounded", 4096, true}}) {
         s.overflow = c.overflow;
         s.tileDepth = c.depth;
         room.set(s, lights, nullptr);
         TiledGpuRenderer& g = *gpuOf(room.lab);
         for (int f = 0; f < 6; ++f) room.lab.frame(0);   // (the stats arrive a few frames late)
-        EXPECT_EQ(g.usedRectCounts(), c.want) << c.overflow << " D=" << c.depth;
+        EXPECT_EQ(g.usedRectCounts(), c.want) << c.overflow << " D=" << c.depth << ", saturated tiles "
+                                              << room.lab.history().back().stats.saturatedTiles;
     }
 }
 
