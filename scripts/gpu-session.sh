@@ -9,7 +9,7 @@
 #   3: the tilers, 1M lights (tiled-gpu, clustered, tiled-deferred), clustered slice counts, scale,
 #      clustered vs 2D (a re-run after the culling changes of session 3), the CPU binning benchmark
 #   4: session 5: the exact rect counts (tiled-gpu, depth bounds off) A/B against the tested counts
-#      (TILELAB_RECT_COUNTS=0) in one run, 1k..1M lights, both scenes; 1M atrium lights with
+#      (TILELAB_RECT_COUNTS=0; since 2156b51 the default arm chooses per frame -- set =1 for "on") in one run, 1k..1M lights, both scenes; 1M atrium lights with
 #      tiled-deferred / clustered / tiled-gpu, both ways; tiled-deferred with depth-bounded
 #      candidates at 100k / 1M; a 1M tiled-deferred screenshot; the CPU binning benchmark
 #   5: the short call of session 5: tiled-deferred at 1M (depth bounds minmax / off), tiled-gpu vs
