@@ -87,7 +87,8 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     mCoarseTileBytes = 16;
     // Benchmark hook: TILELAB_TWO_LEVEL_THRESHOLD=N (0 = always two levels, huge = never).
     if (const char* e = std::getenv("TILELAB_TWO_LEVEL_THRESHOLD")) mTwoLevelThreshold = uint32_t(std::strtoul(e, nullptr, 10));
-    // Benchmark hook: TILELAB_RECT_COUNTS=0 counts by testing every candidate (the A/B baseline).
+    // Benchmark hook: TILELAB_RECT_COUNTS=0 counts by testing every candidate (the A/B baseline),
+    // =1 always sums the light rects; unset: where that pays (configure()).
     if (const char* e = std::getenv("TILELAB_RECT_COUNTS")) mRectCountsMode = std::string(e) == "0" ? -1 : std::string(e) == "1" ? 1 : 0;
 }
 
