@@ -947,8 +947,8 @@ struct CpuBinner::Impl {
     int resolvedThreads() const
     {
         if (options.threads > 0) return options.threads;
-        // (once: glibc reads /sys/devices/system/cpu/online on every call, ~20 us on the VM of
-        // docs/RESULTS.md -- a quarter of a 2000-light frame's binning)
+        // (once: glibc reads /sys/devices/system/cpu/online on every call, 6.4 us on the VM of
+        // docs/RESULTS.md, session 10 -- under a tenth of a 2000-light frame's binning)
         static const int cores = std::max(1, int(std::thread::hardware_concurrency()));
         return cores;
     }

@@ -8,23 +8,26 @@
 // between two banners of one tile is no longer in the tile's transparent list.
 #ifndef TL_LOG_CELLS_GLSL
 #define TL_LOG_CELLS_GLSL
-
-const uint TL_LOG_CELL_COUNT = 32u;   // TL_LOG_CELLS
+#include "tile_cull_shared.h"   // TL_LOG_CELLS
+#include "cell_masks.glsl"
 
 layout(location = 13) uniform vec2 uCellRange;   // TL_LOC_CELL_RANGE: [a, b], 0 < a < b
 
-float logCellScale() { return float(TL_LOG_CELL_COUNT) / log2(uCellRange.y / uCellRange.x); }
+float logCellScale() { return float(TL_LOG_CELLS) / log2(uCellRange.y / uCellRange.x); }
 
 uint logCell(float d) {
     float x = log2(max(d, 1e-30) / uCellRange.x) * logCellScale();
-    return uint(clamp(floor(x), 0.0, float(TL_LOG_CELL_COUNT - 1u)));
+    return uint(clamp(floor(x), 0.0, float(TL_LOG_CELLS - 1u)));
 }
+
+// The cells a fragment's view-distance interval [lo, hi] lies in, as a mask.
+uint logCellMask(float lo, float hi) { return cellSpanMask(logCell(lo), logCell(hi)); }
 
 // The view-distance interval cell k stands for (the end cells open to 0 and infinity).
 vec2 logCellInterval(uint k) {
     float inv = 1.0 / logCellScale();
     float lo = k == 0u ? 0.0 : uCellRange.x * exp2(float(k) * inv);
-    float hi = k + 1u >= TL_LOG_CELL_COUNT ? 3.0e38 : uCellRange.x * exp2(float(k + 1u) * inv);
+    float hi = k + 1u >= TL_LOG_CELLS ? 3.0e38 : uCellRange.x * exp2(float(k + 1u) * inv);
     // (a hair wider: exp2 / log2 round differently from the marking side)
     return vec2(lo * (1.0 - 1e-4), hi * (1.0 + 1e-4));
 }

@@ -65,11 +65,7 @@ uint depthCell(float d, float zmin, float zmax) {
     return uint(clamp(floor((d - zmin) / w), 0.0, 31.0));
 }
 
-// Cells c0..c1 (inclusive) as a mask.
-uint cellSpanMask(uint c0, uint c1) {
-    uint hi = c1 >= 31u ? 0xffffffffu : (1u << (c1 + 1u)) - 1u;
-    return hi & ~((1u << c0) - 1u);
-}
+#include "cell_masks.glsl"   // cellSpanMask
 
 // Does a light (view-space centre c, radius r) pass tile t's depth bounds under uDepthMode?
 // d: the light's view distance (-c.z).

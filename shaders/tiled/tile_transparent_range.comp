@@ -1,7 +1,7 @@
 #version 450 core
 // tile_transparent_range.comp: per tile, the view-distance range of the transparent fragments
 // (transparent_range.frag's MAX-blended (d, -d) target, every sample with MSAA,
-// TL_RANGE_MSAA=1), written as the tile-depth record the cull's minmax test reads:
+// TL_RANGE_MSAA=1), written as the tile-depth record the cull's bitmask test reads:
 // uvec4(floatBits(zmin), floatBits(zmax), 32-cell mask, 0) -- the mask from the log-depth cells
 // transparent_range.frag marked (log_cells.glsl), tested like --depth-bounds bitmask; a tile without transparent fragments
 // gets the empty range, so its transparent list is empty. Replaces [near, opaque zmax] for the
@@ -45,7 +45,7 @@ void main() {
     // The tile's marked log cells as its 32-cell mask over [zmin, zmax].
     float zmin = uintBitsToFloat(lmin), zmax = uintBitsToFloat(lmax);
     uint cells = transparentCells[ts.tile], mask = 0u;
-    for (uint k = 0u; k < TL_LOG_CELL_COUNT && lmin <= lmax; ++k) {
+    for (uint k = 0u; k < TL_LOG_CELLS && lmin <= lmax; ++k) {
         if ((cells & (1u << k)) == 0u) continue;
         vec2 iv = logCellInterval(k);
         if (iv.y < zmin || iv.x > zmax) continue;

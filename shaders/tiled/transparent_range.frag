@@ -20,8 +20,7 @@ void main() {
     float d = -(uFrame.view * vec4(vIn.worldPos, 1.0)).z;
     oRange = vec2(d, -d);
     float e = fwidth(d) + 1e-3 * abs(d);
-    uint c0 = logCell(d - e), c1 = logCell(d + e);
-    uint m = (c1 >= 31u ? 0xffffffffu : (1u << (c1 + 1u)) - 1u) & ~((1u << c0) - 1u);
+    uint m = logCellMask(d - e, d + e);
     uvec2 tile = uvec2(gl_FragCoord.xy) / uFrame.viewport.z;
     uint t = tile.y * uFrame.viewport.w + tile.x;
     if ((transparentCells[t] & m) != m) atomicOr(transparentCells[t], m);   // (most fragments find their bits set)
