@@ -33,7 +33,7 @@ std::vector<SettingsField> makeFields() {
           0, 0, {"sphere", "aabb-corners", "naive-corners"}, false, true),
         F("overflow", overflow, "Tiling", "When a tile is full: drop later lights (thesis), keep the most important, or unbounded lists",
           0, 0, {"drop", "importance", "unbounded"}, false, true),
-        F("depth_bounds", depthBounds, "Tiling", "GPU tilers: cull lights by each tile's depth range too (min/max, or Harada's 2.5D 32-cell bitmask)",
+        F("depth_bounds", depthBounds, "Tiling", "Cull each tile's lights by its depth range too (min/max, or Harada's 2.5D 32-cell bitmask); tiled-cpu: its CPU lists refined on the GPU after the depth pre-pass",
           0, 0, {"off", "minmax", "bitmask"}, false, true),
         F("cpu_tiler", cpuTiler, "Tiling", "CPU tiler: the thesis's single-threaded loop, or the fast multi-threaded one", 0, 0,
           {"thesis", "fast"}, false, true),
@@ -140,6 +140,10 @@ std::string rendererNote(const Settings& s) {
         if (s.clusterBuilder == "cpu") add("CPU builder: reads the occupancy back each frame (the CPU waits for the depth pre-pass)");
         if (s.depthBounds != "off") add("depth_bounds is ignored: the slices are the depth bounds");
     }
+    if (s.renderer == "tiled-cpu" && s.depthBounds != "off")
+        add(std::string("depth_bounds ") + s.depthBounds + ": the GPU shortens the CPU lists to the lights near each tile's opaque depth "
+            "(gpu_tiling_ms); stats are the CPU lists', the count overlay the refined ones; transparent surfaces use the CPU lists" +
+            (s.cpuLayout == "texture3d" ? "; the refinement reads the compact upload, so cpu_layout texture3d does not apply" : ""));
     if (s.renderer == "tiled-gpu-atomic" && s.overflow == "importance") add("overflow importance is not implemented by the atomic tiler: using drop");
     if (s.renderer == "forward") add("forward: every fragment x every light, no tiles (the ground truth)");
     return n;

@@ -7,7 +7,7 @@ namespace tl {
 static constexpr size_t WINDOW_FRAMES = 60;   // "the last second" at 60 Hz; headless runs step 1/60 s
 static constexpr double HYSTERESIS = 1.10;    // the other tiler must be 10% faster
 
-TiledAutoRenderer::TiledAutoRenderer(Policy p) : mPolicy(p), mUseGpu(p != Policy::FixedCpu) {}
+TiledAutoRenderer::TiledAutoRenderer(Policy p) : mPolicy(p), mUseGpu(p != Policy::FixedCpu) { mCpu.setTimeRefinement(false); }
 
 const char* TiledAutoRenderer::name() const {
     switch (mPolicy) {
@@ -27,7 +27,7 @@ std::string TiledAutoRenderer::shaderErrors() const { return mCpu.shaderErrors()
 
 const binning::TileLists* TiledAutoRenderer::tileLists() const { return mUseGpu ? mGpu.tileLists() : mCpu.tileLists(); }
 GLuint TiledAutoRenderer::tileHeaderBuffer() const { return mUseGpu ? mGpu.tileHeaderBuffer() : mCpu.tileHeaderBuffer(); }
-std::vector<glm::vec2> TiledAutoRenderer::tileDepthBounds() const { return mUseGpu ? mGpu.tileDepthBounds() : std::vector<glm::vec2>{}; }
+std::vector<glm::vec2> TiledAutoRenderer::tileDepthBounds() const { return mUseGpu ? mGpu.tileDepthBounds() : mCpu.tileDepthBounds(); }
 
 void TiledAutoRenderer::decide(uint64_t frame) {
     if (mPolicy != Policy::Auto || mWindow.size() < WINDOW_FRAMES || frame - mLastSwitch < WINDOW_FRAMES) return;

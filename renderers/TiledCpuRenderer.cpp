@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "gpu_shared.h"
+#include "../shaders/tiled/tile_cull_shared.h"
 
 namespace tl {
 
@@ -19,22 +20,26 @@ TiledCpuRenderer::TiledCpuRenderer()
                     {{"TL_TILE_LAYOUT_TEX3D", "0"}}),
       mShadeTex3d("tiled forward (texture3d lists)",
                   {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/tiled_forward.frag"}},
-                  {{"TL_TILE_LAYOUT_TEX3D", "1"}}) {
+                  {{"TL_TILE_LAYOUT_TEX3D", "1"}}),
+      mRefine("depth bounds for the CPU lists (refine)", {{GL_COMPUTE_SHADER, "tiled/tile_refine.comp"}}) {
     mShadeCompact.build();
     mShadeTex3d.build();
+    mRefine.build();
     glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &mMax3d);
 }
 
 bool TiledCpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    if (force) { mShadeCompact.build(); mShadeTex3d.build(); return true; }
+    r |= mTileDepth.reload(force);
+    if (force) { mShadeCompact.build(); mShadeTex3d.build(); mRefine.build(); return true; }
     r |= mShadeCompact.reloadIfChanged();
     r |= mShadeTex3d.reloadIfChanged();
+    r |= mRefine.reloadIfChanged();
     return r;
 }
 
 std::string TiledCpuRenderer::shaderErrors() const {
-    return mPasses.errors() + mShadeCompact.lastError() + mShadeTex3d.lastError();
+    return mPasses.errors() + mShadeCompact.lastError() + mShadeTex3d.lastError() + mTileDepth.errors() + mRefine.lastError();
 }
 
 void TiledCpuRenderer::binLights(FrameContext& ctx) {
@@ -134,15 +139,70 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
 
 GLuint TiledCpuRenderer::tileHeaderBuffer() const {
     // The texture3d layout uploads no headers; the compact headers are kept current for
-    // overlays either way (cheap: 16 bytes a tile).
-    return mHeaders.id();
+    // overlays either way (cheap: 16 bytes a tile). With depth bounds: the refined lists.
+    return mLastRefined ? mRefinedHeaders.id() : mHeaders.id();
+}
+
+GLuint TiledCpuRenderer::tileIndexBuffer() const {
+    if (mLastRefined) return mRefinedIndices.id();
+    return mLastTex3d ? 0 : mIndices.id();
+}
+
+const binning::TileLists* TiledCpuRenderer::tileLists() const {
+    if (!mLastRefined) return &mLists;
+    if (!mRefinedListsValid) {
+        binning::TileLists& l = mRefinedLists;
+        l.grid = mLists.grid;
+        l.depth = mLists.depth;
+        l.policy = mLists.policy;
+        l.visibleLights = mLists.visibleLights;
+        gl::readListHeaders(mRefinedHeaders.id(), mRefinedIndices.id(), mRefinedIndexBytes, mLists.grid.tileCount(), l.offset,
+                            l.count, l.dropped, l.indices);
+        mRefinedListsValid = true;
+    }
+    return &mRefinedLists;
+}
+
+std::vector<glm::vec2> TiledCpuRenderer::tileDepthBounds() const {
+    return mLastRefined ? mTileDepth.read(mLists.grid.tileCount()) : std::vector<glm::vec2>{};
+}
+
+// After the depth pre-pass: the tiles' depth bounds, then each uploaded list (mHeaders /
+// mIndices) shortened to the lights passing them into mRefinedHeaders / mRefinedIndices, which
+// stay bound at the tile-list slots for the opaque shading.
+void TiledCpuRenderer::refine(FrameContext& ctx, uint32_t depthMode) {
+    gl::DebugGroup g("depth bounds for the CPU lists (tile depth, then refine)");
+    if (mTimeRefinement) ctx.timers.tiling.begin(ctx.frameIndex);
+    const binning::TileGrid& grid = mLists.grid;
+    mTileDepth.run(ctx, grid, depthMode);
+    const size_t tiles = grid.tileCount();
+    gl::growBuffer(mRefinedHeaders, mRefinedHeaderBytes, tiles * sizeof(GpuTileHeader), "tiled-cpu: refined tile headers (depth bounds)");
+    gl::growBuffer(mRefinedIndices, mRefinedIndexBytes, std::max<size_t>(mPacked.size(), 4) * 4,
+                   "tiled-cpu: refined tile light indices (depth bounds)");
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mHeaders.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mIndices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mRefinedHeaders.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mRefinedIndices.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.buffer());
+    gl::setUniform(mRefine.id(), "uDepthMode", depthMode);
+    mRefine.use();
+    glDispatchCompute(grid.tilesX, grid.tilesY, 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    if (mTimeRefinement) ctx.timers.tiling.end();
+    ctx.stats.tileMemoryBytes += double(mTileDepth.bytes() + mRefinedHeaderBytes + mRefinedIndexBytes);
 }
 
 void TiledCpuRenderer::render(FrameContext& ctx) {
     gl::DebugGroup g("tiled-cpu");
+    mRefinedListsValid = false;
     binLights(ctx);
-    bool tex3d = ctx.settings.cpuLayout == "texture3d";
+    const std::string& db = ctx.settings.depthBounds;
+    const uint32_t depthMode = db == "minmax" ? TL_DEPTHB_MINMAX : db == "bitmask" ? TL_DEPTHB_BITMASK : TL_DEPTHB_OFF;
+    // (without a good refine program: the CPU lists unrefined, still correct)
+    const bool refined = depthMode != TL_DEPTHB_OFF && mRefine.valid();
+    const bool tex3d = ctx.settings.cpuLayout == "texture3d" && !refined;
     mLastTex3d = tex3d;
+    mLastRefined = refined;
     {
         gl::DebugGroup u("upload tile lists");
         if (tex3d) {
@@ -154,7 +214,17 @@ void TiledCpuRenderer::render(FrameContext& ctx) {
     }
     beginScenePasses(ctx);
     mPasses.depthPrepass(ctx);
-    mPasses.shade(ctx, tex3d ? mShadeTex3d : mShadeCompact);
+    std::function<void()> transparent;
+    if (refined) {
+        refine(ctx, depthMode);
+        // The refined lists hold the lights near the opaque depth: the transparent draws read
+        // the CPU lists, valid for any surface.
+        transparent = [this] {
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
+        };
+    }
+    mPasses.shade(ctx, tex3d ? mShadeTex3d : mShadeCompact, transparent);
 }
 
 }  // namespace tl

@@ -9,10 +9,20 @@
 //              only the stored refs travel, however large the tile depth
 // Upload: buffers/textures are invalidated then rewritten (the driver renames storage
 // in flight, so the CPU never waits for the GPU); bytes and time are recorded.
+// Depth bounds (--depth-bounds minmax|bitmask; the thesis's future work "min/max depth culling
+// per tile"): the CPU cannot see this frame's depth buffer, so it bins by the light rects as
+// always; after the depth pre-pass the GPU reduces each tile's depth (TileDepthBounds, as
+// tiled-gpu) and tile_refine.comp shortens each uploaded list to the lights that pass the same
+// depth test as tiled-gpu's (order kept, at the same offsets), so the light loop walks fewer
+// lights. The refined lists are compact whatever --cpu-layout says (the refinement reads the
+// compact upload; texture3d is not uploaded then) and are for opaque surfaces: the transparent
+// draws read the CPU lists as uploaded. Timed into gpu_tiling_ms; the stats (mean / max tile
+// lights, saturation) stay the CPU lists', the overlays and tileLists() show the refined ones.
 #pragma once
 #include "CpuBinner.h"
 #include "Renderer.h"
 #include "ScenePasses.h"
+#include "TileDepthBounds.h"
 
 namespace tl {
 
@@ -23,19 +33,26 @@ public:
     void render(FrameContext& ctx) override;
     bool reloadShaders(bool force) override;
     std::string shaderErrors() const override;
-    const binning::TileLists* tileLists() const override { return &mLists; }
+    // The lists the opaque surfaces were shaded with: the CPU's, or with depth bounds the
+    // refined ones (a synchronous readback, waits for the GPU).
+    const binning::TileLists* tileLists() const override;
     GLuint tileHeaderBuffer() const override;
-    GLuint tileIndexBuffer() const override { return mLastTex3d ? 0 : mIndices.id(); }
+    GLuint tileIndexBuffer() const override;
+    std::vector<glm::vec2> tileDepthBounds() const override;
 
     // Only the CPU binning (timed into cpu_tiling_ms), no upload, no shading: the shadow run
     // of the tiler comparison (TiledAutoRenderer).
     void binOnly(FrameContext& ctx) { binLights(ctx); }
+    // Whether the depth-bounds refinement is timed into gpu_tiling_ms (off under
+    // TiledAutoRenderer, whose GPU shadow tiler owns that timer).
+    void setTimeRefinement(bool on) { mTimeRefinement = on; }
 
 private:
     void binLights(FrameContext& ctx);
     void uploadCompact(FrameContext& ctx);
     void uploadTexture3d(FrameContext& ctx);
     void uploadHeadersOnly();
+    void refine(FrameContext& ctx, uint32_t depthMode);
 
     ScenePasses mPasses;
     gl::Program mShadeCompact, mShadeTex3d;
@@ -54,6 +71,15 @@ private:
     std::vector<uint32_t> mTex32Data;
     GLint mMax3d = 2048;
     bool mLastTex3d = false;
+    // depth bounds: the per-tile depth, the refinement and its lists (same offsets as mHeaders')
+    TileDepthBounds mTileDepth{"tiled-cpu"};
+    gl::Program mRefine;
+    gl::Buffer mRefinedHeaders, mRefinedIndices;
+    size_t mRefinedHeaderBytes = 0, mRefinedIndexBytes = 0;
+    bool mLastRefined = false;
+    bool mTimeRefinement = true;   // the last frame shaded its opaque surfaces with refined lists
+    mutable binning::TileLists mRefinedLists;   // tileLists()' readback of them
+    mutable bool mRefinedListsValid = false;
 };
 
 }  // namespace tl

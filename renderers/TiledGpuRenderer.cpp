@@ -44,15 +44,14 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
             {{GL_COMPUTE_SHADER, mode == Mode::Ordered ? "tiled/tile_cull.comp" : "tiled/tile_cull_atomic.comp"}}),
       mScan("tile list prefix sum (unbounded)", {{GL_COMPUTE_SHADER, "tiled/tile_scan.comp"}}),
       mClamp("tile counter clamp (atomic)", {{GL_COMPUTE_SHADER, "tiled/tile_clamp.comp"}}),
-      mDepthSS("tile depth bounds", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "0"}}),
-      mDepthMS("tile depth bounds (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_depth.comp"}}, {{"TL_DEPTH_MSAA", "1"}}),
       mJoin("coarse tile headers (join the chunks)", {{GL_COMPUTE_SHADER, "tiled/tile_coarse_headers.comp"}}),
       mRectScan("tile counts from the light rects (2D prefix sum)", {{GL_COMPUTE_SHADER, "tiled/tile_rect_counts.comp"}}),
       mRangeDraw("transparent depth range (draw)",
                  {{GL_VERTEX_SHADER, "common/scene.vert"}, {GL_FRAGMENT_SHADER, "tiled/transparent_range.frag"}}),
       mRangeSS("transparent depth range per tile", {{GL_COMPUTE_SHADER, "tiled/tile_transparent_range.comp"}}, {{"TL_RANGE_MSAA", "0"}}),
       mRangeMS("transparent depth range per tile (MSAA)", {{GL_COMPUTE_SHADER, "tiled/tile_transparent_range.comp"}},
-               {{"TL_RANGE_MSAA", "1"}}) {
+               {{"TL_RANGE_MSAA", "1"}}),
+      mTileDepth(mode == Mode::Ordered ? "tiled-gpu" : "tiled-gpu-atomic") {
     mShade.build();
     if (mMode == Mode::Ordered) {
         mLightsProg.build();
@@ -62,8 +61,6 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     mCull.build();
     mScan.build();
     if (mMode == Mode::Atomic) mClamp.build();
-    mDepthSS.build();
-    mDepthMS.build();
     mRangeDraw.build();
     mRangeSS.build();
     mRangeMS.build();
@@ -71,9 +68,8 @@ TiledGpuRenderer::TiledGpuRenderer(Mode mode)
     mOpaque.stats = gl::makeBuffer(n + ": cull stats (visible, total refs)", 16, nullptr, 0);
     mTransparent.stats = gl::makeBuffer(n + ": transparent cull stats", 16, nullptr, 0);
     mCoarse.stats = gl::makeBuffer(n + ": coarse cull stats", 16, nullptr, 0);
-    // Always bound (slots 3, 7, 8 are declared by the cull shaders), so never left empty.
-    mTileDepth = gl::makeBuffer(n + ": tile depth bounds", 16, nullptr, 0);
-    mTileDepthBytes = 16;
+    // Always bound (slots 3, 7, 8 are declared by the cull shaders), so never left empty
+    // (mTileDepth's buffer exists from its construction).
     mTileDepthT = gl::makeBuffer(n + ": transparent tile depth range", 16, nullptr, 0);
     mTileDepthTBytes = 16;
     // Benchmark hook: TILELAB_TRANSPARENT_RANGE=0 culls the transparent lists by the max bound only.
@@ -96,7 +92,8 @@ TiledGpuRenderer::~TiledGpuRenderer() = default;
 
 bool TiledGpuRenderer::reloadShaders(bool force) {
     bool r = mPasses.reload(force);
-    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mDepthSS, &mDepthMS, &mJoin, &mRectScan,
+    r |= mTileDepth.reload(force);
+    gl::Program* programs[] = {&mShade, &mLightsProg, &mCull, &mScan, &mClamp, &mJoin, &mRectScan,
                                &mRangeDraw, &mRangeSS, &mRangeMS};
     for (gl::Program* p : programs) {
         if (p == &mClamp && mMode != Mode::Atomic) continue;
@@ -109,7 +106,7 @@ bool TiledGpuRenderer::reloadShaders(bool force) {
 
 std::string TiledGpuRenderer::shaderErrors() const {
     std::string e = mPasses.errors() + mShade.lastError() + mCull.lastError() + mScan.lastError() +
-                    mDepthSS.lastError() + mDepthMS.lastError() + mRangeDraw.lastError() + mRangeSS.lastError() +
+                    mTileDepth.errors() + mRangeDraw.lastError() + mRangeSS.lastError() +
                     mRangeMS.lastError();
     if (mMode == Mode::Atomic) e += mClamp.lastError();
     else e += mLightsProg.lastError() + mJoin.lastError() + mRectScan.lastError();
@@ -193,7 +190,6 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     if (mMode == Mode::Ordered)
         gl::growBuffer(mLightRecords, mLightRecordBytes, size_t(std::max<uint32_t>(ctx.lightCount, 1)) * 16, (n + ": light records").c_str());
     if (mRectCounts) gl::growBuffer(mRectDiff, mRectDiffBytes, size_t(tiles) * 4, (n + ": light rect difference grid").c_str());
-    if (mDepthMode != TL_DEPTHB_OFF) gl::growBuffer(mTileDepth, mTileDepthBytes, size_t(tiles) * 16, (n + ": tile depth bounds").c_str());
     if (mTransparentRange)
         gl::growBuffer(mTileDepthT, mTileDepthTBytes, size_t(tiles) * 16, (n + ": transparent tile depth range").c_str());
     if (mTwoLevel) {
@@ -214,7 +210,7 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, set.headers.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, set.indices.id());
     const bool transparentRange = &set == &mTransparent && mTransparentRange;
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, transparentRange ? mTileDepthT.id() : mTileDepth.id());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, transparentRange ? mTileDepthT.id() : mTileDepth.buffer());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_CULL_STATS, set.stats.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_COUNTS, set.counts.id());
     if (set.cursors) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_CURSORS, set.cursors.id());
@@ -262,22 +258,7 @@ void TiledGpuRenderer::syncCapacity(ListSet& set, uint32_t level) {
 }
 
 void TiledGpuRenderer::depthBounds(FrameContext& ctx, GLuint depthTexture) {
-    gl::DebugGroup g(mDepthMode == TL_DEPTHB_BITMASK ? "tile depth bounds (min/max + 32-cell mask)" : "tile depth bounds (min/max)");
-    const gl::Program& p = ctx.targets.samples() > 1 ? mDepthMS : mDepthSS;
-    if (!p.valid()) {
-        // No program: an empty range everywhere would drop every light; use the full range.
-        const uint32_t full[4] = {0u, 0x7f7fffffu, 0xffffffffu, 0u};
-        glClearNamedBufferSubData(mTileDepth.id(), GL_RGBA32UI, 0, GLsizeiptr(mGrid.tileCount()) * 16, GL_RGBA_INTEGER,
-                                  GL_UNSIGNED_INT, full);
-        return;
-    }
-    glBindTextureUnit(TL_TEX_DEPTH, depthTexture ? depthTexture : ctx.targets.hdrDepth());
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_DEPTH, mTileDepth.id());
-    gl::setUniform(p.id(), "uDepthMode", mDepthMode);
-    p.use();
-    glDispatchCompute(mGrid.tilesX, mGrid.tilesY, 1);
-    glBindTextureUnit(TL_TEX_DEPTH, 0);
-    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+    mTileDepth.run(ctx, mGrid, mDepthMode, depthTexture);
 }
 
 uint32_t TiledGpuRenderer::transparentDepthMode() const {
@@ -557,7 +538,7 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     size_t bytes = mOpaque.headerBytes + mOpaque.indexBytes;
     if (mTransparentLists) bytes += mTransparent.headerBytes + mTransparent.indexBytes;
     if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes + mCoarse.countBytes + mCoarseTileBytes;
-    if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepthBytes;
+    if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepth.bytes();
     if (mTransparentRange) bytes += mTileDepthTBytes + mTransparentCellsBytes + size_t(mRangeW) * mRangeH * std::max(mRangeSamples, 1) * 8;
     ctx.stats.tileMemoryBytes = double(bytes);
     // The culling passes rebound the frame block and lights; shading needs them and the lists.
@@ -610,11 +591,7 @@ uint32_t TiledGpuRenderer::coarseOverflowTiles() const {
 
 std::vector<glm::vec2> TiledGpuRenderer::tileDepthBounds() const {
     if (!mRendered || mDepthMode == TL_DEPTHB_OFF) return {};
-    std::vector<glm::vec4> d(mGrid.tileCount());
-    glGetNamedBufferSubData(mTileDepth.id(), 0, GLsizeiptr(d.size() * 16), d.data());
-    std::vector<glm::vec2> out(d.size());
-    for (size_t t = 0; t < d.size(); ++t) out[t] = glm::vec2(d[t].x, d[t].y);
-    return out;
+    return mTileDepth.read(mGrid.tileCount());
 }
 
 void TiledGpuRenderer::readLists(const ListSet& set, binning::TileLists& l) const {

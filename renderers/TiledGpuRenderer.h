@@ -78,6 +78,7 @@
 
 #include "Renderer.h"
 #include "ScenePasses.h"
+#include "TileDepthBounds.h"
 #include "TileGrid.h"
 
 namespace tl {
@@ -185,7 +186,7 @@ private:
 
     Mode mMode;
     ScenePasses mPasses;
-    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mDepthSS, mDepthMS, mJoin, mRectScan;
+    gl::Program mShade, mLightsProg, mCull, mScan, mClamp, mJoin, mRectScan;
     gl::Program mRangeDraw, mRangeSS, mRangeMS;   // the transparent fragments' depth range
     // Per-frame configuration (from Settings and the viewport).
     binning::TileGrid mGrid;
@@ -219,8 +220,7 @@ private:
     size_t mLightRecordBytes = 0;
     gl::Buffer mRectDiff;          // ordered, depth bounds off: per tile, the rects' 2D difference grid
     size_t mRectDiffBytes = 0;
-    gl::Buffer mTileDepth;         // per tile uvec4(zmin bits, zmax bits, mask, 0)
-    size_t mTileDepthBytes = 0;
+    TileDepthBounds mTileDepth;    // per tile uvec4(zmin bits, zmax bits, mask, 0)
     gl::Buffer mTileDepthT;        // the same for the transparent fragments (transparentRange)
     size_t mTileDepthTBytes = 0;
     gl::Buffer mTransparentCells;  // per tile: the log-depth cells of its transparent fragments (log_cells.glsl)

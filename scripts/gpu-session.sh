@@ -24,6 +24,7 @@
 #      or by the max bound only (=0), alternated twice
 #   T: the transparent A/B and the 1M radius sweep only (< 220 s)
 #   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
+#   D: session 11: the renderers at 2000 lights with tiled-cpu's GPU-refined depth bounds (< 330 s)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -172,6 +173,16 @@ case "$STAGE" in
     sweep 80 radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
       --sweep-axis renderer=clustered,tiled-gpu,tiled-deferred --sweep-axis depth_bounds=off,bitmask \
       --sweep-axis light_radius=0.1,0.2,0.3
+    ;;
+  D)   # session 11 (< 330 s): issue 7's 2000-light comparison with tiled-cpu's depth bounds (its CPU
+       # lists refined on the GPU) beside tiled-gpu's, both scenes, MSAA 1/4, transparency on/off, in
+       # two rounds; between them the atrium at 1k-16k lights (tiled-cpu / tiled-gpu / clustered)
+    sweep 150 r2000-round1 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
+      --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
+    sweep 60 atrium-lights assets/sweeps/gpu-clustered.json --sweep-axis renderer=tiled-cpu,tiled-gpu,clustered \
+      --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384 --sweep-axis tile_size=16
+    sweep 150 r2000-round2 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
+      --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384

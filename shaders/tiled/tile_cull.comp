@@ -49,8 +49,8 @@ shared uint sIds[N];
 shared uint sScan[N];
 shared uint sHist[256];
 shared uint sSel[2];
-shared uint sHitW[N / 32u];   // one batch's hit flags, a bit per thread
 shared uint sTail;
+#include "hit_rank.glsl"   // hitRank
 
 // Inclusive scan of v over the workgroup (Hillis-Steele in shared memory); total = sum of all.
 // Uniform control flow only.
@@ -66,26 +66,6 @@ uint scanInclusive(uint v, out uint total) {
     }
     uint r = sScan[lid];
     total = sScan[N - 1u];
-    barrier();
-    return r;
-}
-
-// Exclusive rank of this thread's hit among the batch's hits, and their total: the hit flags
-// are collected as bits in shared words (atomicOr), then counted with bitCount — three barriers
-// per batch instead of a log2(N)-step scan. Uniform control flow only.
-uint hitRank(bool hit, out uint total) {
-    uint lid = gl_LocalInvocationID.x, w = lid >> 5u;
-    if (lid < N / 32u) sHitW[lid] = 0u;
-    barrier();
-    if (hit) atomicOr(sHitW[w], 1u << (lid & 31u));
-    barrier();
-    uint r = uint(bitCount(sHitW[w] & ((1u << (lid & 31u)) - 1u)));
-    total = 0u;
-    for (uint i = 0u; i < N / 32u; ++i) {
-        uint c = uint(bitCount(sHitW[i]));
-        if (i < w) r += c;
-        total += c;
-    }
     barrier();
     return r;
 }

@@ -26,6 +26,7 @@ TL_CONST uint TL_CLAMP_GROUP_SIZE = 256u;
 TL_CONST uint TL_RECT_SCAN_GROUP_SIZE = 256u; // threads per row / column of tile_rect_counts.comp
 TL_CONST uint TL_LIGHTS_GROUP_SIZE = 256u; // threads per workgroup of tile_lights.comp
 TL_CONST uint TL_DEPTH_GROUP_SIZE = 256u;  // threads per tile of the depth-bounds reduction
+TL_CONST uint TL_REFINE_GROUP_SIZE = 64u;  // threads per tile of tiled-cpu's depth refinement (tile_refine.comp)
 TL_CONST uint TL_COARSE_FACTOR = 8u;       // two-level: a coarse tile is 8 x 8 fine tiles
 TL_CONST uint TL_COARSE_CHUNK = 4096u;     // two-level: lights per coarse workgroup (a chunk)
 TL_CONST uint TL_DEPTH_EMPTY = 0x7f7fffffu; // float bits of FLT_MAX: zmin of a tile without geometry

@@ -7,6 +7,8 @@
 //     banner, whose lists are culled by the transparent fragments' depth range), MSAA 1 and 4
 //   - the transparent lists by that range are subsets of the max-bound-only lists, with fewer
 //     entries, and empty where no transparent fragment is, both tilers, MSAA 1 and 4
+//   - tiled-cpu's lists refined on the GPU: per tile the CPU list ∩ tiled-gpu's depth-bounded
+//     list, CPU dropped counts kept, image = forward, MSAA 1 and 4, both upload layouts
 //   - two levels (threshold forced low) give lists identical to one level: 20k lights,
 //     160 x 96, drop / unbounded / importance, with and without depth bounds
 //   - the exact per-tile counts from the light rects (depth bounds off) give the lists, dropped
@@ -220,6 +222,80 @@ TEST(DepthBounds, ImageMatchesForward) {
             }
         }
     }
+}
+
+// tiled-cpu with depth bounds: each CPU list (binned with refineRows) shortened on the GPU by the
+// same depth test tiled-gpu applies, so per tile refined = CPU list ∩ tiled-gpu's depth-bounded
+// list (up to lights near a tile edge, where the two rect maths may differ), in ascending id,
+// with the CPU's dropped counts; something is removed; tileDepthBounds() is there; the image
+// equals forward (opaque from the refined lists, the banner from the CPU lists), MSAA 1 and 4,
+// both upload layouts (texture3d: the refinement reads the compact upload).
+TEST(DepthBounds, TiledCpuRefinesItsListsOnTheGpu) {
+    const int errorsBefore = gl::debugErrorCount();
+    auto lights = test::roomLights(200, 23, 0.8f, 3.0f);
+    auto cams = test::roomCameras(23, 1);
+    for (int msaa : {1, 4}) {
+        for (size_t ci = 0; ci < cams.size(); ++ci) {
+            Settings s = test::tilerSettings("forward");
+            s.msaa = msaa;
+            s.lights = 200;
+            s.tileSize = ci == 0 ? 16 : 13;
+            test::TestLab ref(s, true);
+            ref.set(s, lights, &cams[ci]);
+            const auto refImg = ref.renderImage();
+            s.renderer = "tiled-cpu";
+            s.depthBounds = "off";
+            test::TestLab cpu(s, true);
+            cpu.set(s, lights, &cams[ci]);
+            const binning::TileLists plain = cpu.renderLists();
+            ASSERT_EQ(plain.droppedRefs(), 0u);
+            for (const char* mode : {"minmax", "bitmask"}) {
+                s.depthBounds = mode;
+                s.renderer = "tiled-gpu";
+                test::TestLab gpu(s, true);
+                gpu.set(s, lights, &cams[ci]);
+                const binning::TileLists g = gpu.renderLists();
+                for (const char* layout : {"compact", "texture3d"}) {
+                    s.renderer = "tiled-cpu";
+                    s.cpuLayout = layout;
+                    cpu.set(s, lights, &cams[ci]);
+                    const binning::TileLists r = cpu.renderLists();
+                    const std::string what = std::string(mode) + " " + layout + " msaa " + std::to_string(msaa) + " camera#" + std::to_string(ci);
+                    ASSERT_EQ(r.count.size(), plain.count.size()) << what;
+                    uint64_t kept = 0, removed = 0, mismatches = 0;
+                    std::string first;
+                    for (uint32_t t = 0; t < plain.count.size(); ++t) {
+                        auto rl = r.list(t), pl = plain.list(t), gl = g.list(t);
+                        EXPECT_TRUE(std::is_sorted(rl.begin(), rl.end())) << what << " tile " << t;
+                        EXPECT_EQ(r.dropped[t], plain.dropped[t]) << what << " tile " << t;
+                        std::set<uint32_t> rs(rl.begin(), rl.end()), gs(gl.begin(), gl.end());
+                        for (uint32_t id : rl)
+                            if (std::find(pl.begin(), pl.end(), id) == pl.end()) {
+                                ++mismatches;
+                                if (first.empty()) first = "tile " + std::to_string(t) + ": light " + std::to_string(id) + " not in the CPU list";
+                            }
+                        for (uint32_t id : pl) {
+                            const bool inR = rs.count(id) != 0, inG = gs.count(id) != 0;
+                            if (inR != inG && !test::nearTileEdge(cpu.lab, s, id)) {
+                                ++mismatches;
+                                if (first.empty())
+                                    first = "tile " + std::to_string(t) + ": light " + std::to_string(id) + (inR ? " kept, tiled-gpu culls it" : " culled, tiled-gpu keeps it");
+                            }
+                            (inR ? kept : removed) += 1;
+                        }
+                    }
+                    EXPECT_EQ(mismatches, 0u) << what << ": " << first;
+                    EXPECT_GT(removed, 0u) << what << ": depth bounds should remove entries in the room";
+                    std::printf("[ depth    ] tiled-cpu %-7s %-9s msaa %d camera#%zu: keeps %llu of %llu entries\n", mode, layout, msaa, ci,
+                                (unsigned long long)kept, (unsigned long long)(kept + removed));
+                    EXPECT_EQ(cpu.lab.renderer().tileDepthBounds().size(), size_t(plain.grid.tileCount())) << what;
+                    auto d = test::diffImages(refImg, cpu.lab.targets().readLdr(), 1);
+                    EXPECT_EQ(d.differing, 0) << what << " max diff " << d.maxDiff;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(gl::debugErrorCount(), errorsBefore) << "GL errors reported by KHR_debug";
 }
 
 // The transparent lists by the transparent fragments' depth range against the max-bound-only
