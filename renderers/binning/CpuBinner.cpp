@@ -1001,6 +1001,7 @@ struct CpuBinner::Impl {
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandDirect(uint32_t band, uint32_t y0, uint32_t y1, Scratch& s, const FrameCtx& f, TileLists& out);
+    void fillBandDirectAppend(uint32_t band, uint32_t y0, uint32_t y1, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void countRow(uint32_t row, Scratch& s, const FrameCtx& f);
     void fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1577,10 +1578,11 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
     }
 }
 
-// Rows ya..yb-1 of a direct band (countBand): no tile can saturate, so every row is swept and its
-// tiles' lists laid out one after the other from where the row starts (the row's lists in tile
-// order as the sweep reaches them, segment by segment: any order is valid, since every consumer
-// reads them through offset / count; the same whichever pieces planFill cut the band into).
+// Rows ya..yb-1 of a direct band (countBand): no tile can saturate, so every row is swept (or
+// appended, where the cost models say that is cheaper) and its tiles' lists laid out one after the
+// other from where the row starts, in tile order either way (any order would be valid, since every
+// consumer reads them through offset / count; this one is the same whichever pieces planFill cut
+// the band into and whichever way each piece was filled).
 void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Scratch& s, const FrameCtx& f,
                                      TileLists& out)
 {
@@ -1590,24 +1592,6 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     const uint32_t ne = bandStart[band + 1] - bandStart[band];
     uint32_t* offset = out.offset.data() + size_t(r0) * n;
     uint32_t* count = out.count.data() + size_t(r0) * n;
-    std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
-    // The band's lists lie row after row (each row's extent: the widths of the rects covering it).
-    uint32_t rowPos[BAND_ROWS], rowEnd[BAND_ROWS];
-    uint32_t pos = uint32_t(lineOffset[band]);
-    for (uint32_t y = 0; y < yb; ++y) {
-        rowPos[y] = pos;
-        rowEnd[y] = pos += uint32_t(rowStats[r0 + y].kept);
-    }
-    if (ne == 0) {
-        for (uint32_t y = ya; y < yb; ++y) {
-            std::fill(offset + size_t(y) * n, offset + size_t(y + 1) * n, rowPos[y]);
-            std::fill(count + size_t(y) * n, count + size_t(y + 1) * n, 0u);
-        }
-        return;
-    }
-    bandSweepInput(s, bandRects.data() + bandStart[band], ne);
-    for (auto* v : {&s.segY0, &s.segY1, &s.dirX0, &s.dirX1}) growTo(*v, size_t(ne) + ROW_SWEEP_LANES);
-    growTo(s.dirId, size_t(ne) + ROW_SWEEP_LANES);
     // Whole rows, or segments of 4 to 64 tiles, by planRowSweep's step costs (a gather step, five
     // compressed stores, counted 12): every tile tests all the band's rects, or each segment
     // gathers its rects once and its tiles test only those. A rect of w tiles overlaps about
@@ -1622,6 +1606,24 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
         const uint64_t cost = 12 * segments * steps(ne) + 5 * tiles * steps(perSegment);
         if (cost < best) best = cost, segment = w;
     }
+    // Or by appends (fillBandDirectAppend), in the same units: 1 per id it stores and 3 per rect
+    // (its counts and its loop), measured beside the sweep on the 2-core AVX-512 VM (session 11;
+    // both models then read about 1.3 TSC ticks per unit). Short spans in crowded rows (the
+    // landscape's horizon) append faster; long spans (the courtyard) sweep faster.
+    uint64_t kept = 0;
+    for (uint32_t y = ya; y < yb; ++y) kept += rowStats[r0 + y].kept;
+    if (ne == 0 || kept + 3 * uint64_t(ne) < best) return fillBandDirectAppend(band, ya, yb, s, f, out);
+    std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
+    // The band's lists lie row after row (each row's extent: the widths of the rects covering it).
+    uint32_t rowPos[BAND_ROWS], rowEnd[BAND_ROWS];
+    uint32_t pos = uint32_t(lineOffset[band]);
+    for (uint32_t y = 0; y < yb; ++y) {
+        rowPos[y] = pos;
+        rowEnd[y] = pos += uint32_t(rowStats[r0 + y].kept);
+    }
+    bandSweepInput(s, bandRects.data() + bandStart[band], ne);
+    for (auto* v : {&s.segY0, &s.segY1, &s.dirX0, &s.dirX1}) growTo(*v, size_t(ne) + ROW_SWEEP_LANES);
+    growTo(s.dirId, size_t(ne) + ROW_SWEEP_LANES);
 #if defined(TL_ROW_SWEEP_AVX512)
     const uint32_t nr = std::min(g.tilesY, r0 + bandRows) - r0;
     sweepBandDirectAvx512(s, ne, r0, ya, yb, ya > 0 || yb < nr, n, f.depth, segment, offset, count,
@@ -1630,7 +1632,61 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     assert(false && "direct bands need the vector sweep");
 #endif
     for (uint32_t y = ya; y < yb; ++y) assert(rowPos[y] == rowEnd[y]);
-    (void)rowEnd;
+    (void)rowEnd, (void)offset, (void)count;
+}
+
+// Rows ya..yb-1 of a direct band by appends: the rows' per-tile counts from a difference array
+// per row over the band's rects, the row's lists laid out tile after tile from where the row
+// starts, then every rect appends its id to its tiles, rects in ascending id (so are the lists).
+// Scalar cursor updates: a cursor is loaded and stored whole, so store forwarding always works
+// (appendSpan's vector cursors overlap each other's stores).
+void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t yb, Scratch& s, const FrameCtx& f,
+                                           TileLists& out)
+{
+    const uint32_t n = f.grid.tilesX, stride = n + 1;
+    const uint32_t r0 = band * bandRows, nr = yb - ya;
+    const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
+    uint32_t* offset = out.offset.data() + size_t(r0 + ya) * n;
+    uint32_t* count = out.count.data() + size_t(r0 + ya) * n;
+    std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
+    uint32_t pos = uint32_t(lineOffset[band]);
+    for (uint32_t y = 0; y < ya; ++y) pos += uint32_t(rowStats[r0 + y].kept);
+    growTo(s.cur, size_t(nr) * stride);
+    uint32_t* __restrict cur = s.cur.data();
+    std::fill(cur, cur + size_t(nr) * stride, 0u);
+    const int lo = int(r0 + ya), hi = int(r0 + yb) - 1;
+    const TileRect* br = bandRects.data();
+    for (uint32_t e = e0; e < e1; ++e) {
+        const TileRect& l = br[e];
+        for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
+            uint32_t* d = cur + size_t(y - lo) * stride;
+            d[l.tx0] += 1;
+            d[l.tx1 + 1] -= 1;
+        }
+    }
+    for (uint32_t yy = 0; yy < nr; ++yy) {
+        uint32_t* d = cur + size_t(yy) * stride;
+        uint32_t* off = offset + size_t(yy) * n;
+        uint32_t* cnt = count + size_t(yy) * n;
+        uint32_t run = 0;
+        for (uint32_t x = 0; x < n; ++x) {
+            run += d[x];
+            off[x] = pos;
+            cnt[x] = run;
+            d[x] = pos;
+            pos += run;
+        }
+    }
+    uint32_t* __restrict idx = out.indices.data();
+    for (uint32_t e = e0; e < e1; ++e) {
+        const TileRect& l = br[e];
+        const uint32_t id = l.id;
+        for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
+            uint32_t* c = cur + size_t(y - lo) * stride;
+#pragma GCC unroll 1
+            for (int x = l.tx0; x <= l.tx1; ++x) idx[c[x]++] = id;
+        }
+    }
 }
 
 // Some tile of the band saturates: lights in ascending id, each written into the tiles of its
