@@ -183,6 +183,8 @@ case "$STAGE" in
       --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384 --sweep-axis tile_size=16
     sweep 150 r2000-round2 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
       --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
+    timeout 40 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
+      --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
