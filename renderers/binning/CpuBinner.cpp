@@ -910,7 +910,8 @@ struct CpuBinner::Impl {
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
     std::vector<uint32_t> bandOrder;         // the order bands are handed out in (dearest first)
     std::vector<uint8_t> bandDirect;         // per band: no tile can saturate (countBand; its rows'
-                                             // rowLights are then not used, rowStats only for .kept)
+                                             // rowLights are then not used, rowStats only for .kept);
+                                             // 2: shown by counting every tile (lineCand holds them)
     std::vector<uint64_t> bandWidths;        // direct bands: the sum of their rects' widths in tiles
     // The fill pass's work: whole bands, or a heavy direct band's rows in a few pieces (its lists
     // lie row by row, so a piece's start is known from the rows' kept totals), dearest first.
@@ -1495,7 +1496,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     lineKept[band] = kept;
     if (rowSweepEnabled() && !saturates) {
         bandWidths[band] = widths;
-        bandDirect[band] = 1;
+        bandDirect[band] = 2;   // (its per-tile counts are in lineCand: fillBandDirectAppend reads them)
     }
 }
 
@@ -1651,11 +1652,33 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
     std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
     uint32_t pos = uint32_t(lineOffset[band]);
     for (uint32_t y = 0; y < ya; ++y) pos += uint32_t(rowStats[r0 + y].kept);
+    const int lo = int(r0 + ya), hi = int(r0 + yb) - 1;
+    const TileRect* br = bandRects.data();
+    uint32_t* __restrict idx = out.indices.data();
+    if (bandDirect[band] == 2) {
+        // countBand counted every tile (lineCand): offsets from those counts, the offsets
+        // themselves the cursors.
+        const uint32_t* cand = lineCand.data() + size_t(r0 + ya) * n;
+        for (size_t t = 0, nt = size_t(nr) * n; t < nt; ++t) {
+            offset[t] = pos;
+            count[t] = cand[t];
+            pos += cand[t];
+        }
+        for (uint32_t e = e0; e < e1; ++e) {
+            const TileRect& l = br[e];
+            const uint32_t id = l.id;
+            for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
+                uint32_t* c = offset + size_t(y - lo) * n;
+#pragma GCC unroll 1
+                for (int x = l.tx0; x <= l.tx1; ++x) idx[c[x]++] = id;
+            }
+        }
+        for (size_t t = 0, nt = size_t(nr) * n; t < nt; ++t) offset[t] -= cand[t];
+        return;
+    }
     growTo(s.cur, size_t(nr) * stride);
     uint32_t* __restrict cur = s.cur.data();
     std::fill(cur, cur + size_t(nr) * stride, 0u);
-    const int lo = int(r0 + ya), hi = int(r0 + yb) - 1;
-    const TileRect* br = bandRects.data();
     for (uint32_t e = e0; e < e1; ++e) {
         const TileRect& l = br[e];
         for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
@@ -1677,7 +1700,6 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
             pos += run;
         }
     }
-    uint32_t* __restrict idx = out.indices.data();
     for (uint32_t e = e0; e < e1; ++e) {
         const TileRect& l = br[e];
         const uint32_t id = l.id;
