@@ -1391,8 +1391,9 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     const uint32_t r0 = band * bandRows, r1 = std::min(g.tilesY, r0 + bandRows), nr = r1 - r0;
     const uint32_t e0 = bandStart[band], e1 = bandStart[band + 1];
     const int br0 = int(r0), br1 = int(r1) - 1;
-    // Direct band (with the vector sweep): no tile can saturate, so the per-tile counts are not
-    // needed: the sweep writes offsets as it goes (fillBandDirect) and the band's kept total is
+    // Direct band: no tile can saturate, so the per-tile counts are not needed: the AVX-512
+    // sweep writes offsets as it goes, the appends count for themselves (fillBandDirect; without
+    // AVX-512 always the appends), and the band's kept total is
     // the sum of its rects' areas (a row's: the widths of the rects covering it, in
     // rowStats[].kept, where each row's lists start). Shown on a coarse grid first: per row and segment of
     // ROW_SWEEP_SEGMENT tiles, the lights overlapping it (a bound on each of its tiles'
@@ -1401,7 +1402,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     // band the coarse grid does not clear is counted per tile, and is direct still if no tile
     // turns out to saturate.
     bandDirect[band] = 0;
-    if (rowSweepEnabled() && e1 - e0 <= uint64_t(nr) * depth) {
+    if (e1 - e0 <= uint64_t(nr) * depth) {
         // (four interleaved copies of the small grid: consecutive rects mostly hit the same
         // cells, and one copy would chain every update through memory)
         const uint32_t cols = (n + ROW_SWEEP_SEGMENT - 1) / ROW_SWEEP_SEGMENT, cstride = cols + 1;
@@ -1494,7 +1495,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         saturates |= rowMax > depth;
     }
     lineKept[band] = kept;
-    if (rowSweepEnabled() && !saturates) {
+    if (!saturates) {
         bandWidths[band] = widths;
         bandDirect[band] = 2;   // (its per-tile counts are in lineCand: fillBandDirectAppend reads them)
     }
@@ -1613,7 +1614,7 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     // landscape's horizon) append faster; long spans (the courtyard) sweep faster.
     uint64_t kept = 0;
     for (uint32_t y = ya; y < yb; ++y) kept += rowStats[r0 + y].kept;
-    if (ne == 0 || kept + 3 * uint64_t(ne) < best) return fillBandDirectAppend(band, ya, yb, s, f, out);
+    if (ne == 0 || !rowSweepEnabled() || kept + 3 * uint64_t(ne) < best) return fillBandDirectAppend(band, ya, yb, s, f, out);
     std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
     // The band's lists lie row after row (each row's extent: the widths of the rects covering it).
     uint32_t rowPos[BAND_ROWS], rowEnd[BAND_ROWS];
@@ -1629,8 +1630,6 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     const uint32_t nr = std::min(g.tilesY, r0 + bandRows) - r0;
     sweepBandDirectAvx512(s, ne, r0, ya, yb, ya > 0 || yb < nr, n, f.depth, segment, offset, count,
                           out.indices.data(), rowPos);
-#else
-    assert(false && "direct bands need the vector sweep");
 #endif
     for (uint32_t y = ya; y < yb; ++y) assert(rowPos[y] == rowEnd[y]);
     (void)rowEnd, (void)offset, (void)count;

@@ -39,12 +39,15 @@
 //           against the tile, the covering ids compressed in order into the tile's list, at
 //           most `depth` of them (the first, as Drop keeps); for a whole row, or per 16-tile
 //           segment after compressing out that segment's lights. A band none of whose rows
-//           has more than `depth` lights ("direct": no tile can saturate) skips the per-tile
-//           counts: its kept total is the sum of its rects' areas, and the sweep lays its tiles'
-//           lists one after the other from each row's start (the widths of the rects covering
-//           the rows above), writing offsets as it goes; a heavy direct band is filled in
-//           pieces of rows by several threads (TILELAB_CPU_SPLIT_BANDS=0: whole bands).
-//           Same lists either way (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn it off).
+//           has more than `depth` lights ("direct": no tile can saturate; any CPU) needs no
+//           saturation handling: its kept total is the sum of its rects' areas, and its tiles'
+//           lists lie one after the other from each row's start (the widths of the rects covering
+//           the rows above), filled by the AVX-512 sweep (offsets written as it goes) or by plain
+//           appends at per-tile counts, whichever of the two cost models is cheaper for the band
+//           (short spans in crowded rows: appends; without AVX-512: always appends); a heavy
+//           direct band is filled in pieces of rows by several threads
+//           (TILELAB_CPU_SPLIT_BANDS=0: whole bands). Same lists either way
+//           (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn the vector paths off).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           the same phases of claimed tasks as above (the caller never waits for a worker):
 //             A  lights in chunks (1-4 per thread): cull + bounds, records stored compacted,
