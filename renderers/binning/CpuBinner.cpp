@@ -1654,6 +1654,18 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
     const int lo = int(r0 + ya), hi = int(r0 + yb) - 1;
     const TileRect* br = bandRects.data();
     uint32_t* __restrict idx = out.indices.data();
+    // Every rect appends its id to its tiles in rows lo..hi (row y's cursors at cursors + (y - lo) * rowStride).
+    auto append = [&](uint32_t* __restrict cursors, size_t rowStride) {
+        for (uint32_t e = e0; e < e1; ++e) {
+            const TileRect& l = br[e];
+            const uint32_t id = l.id;
+            for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
+                uint32_t* c = cursors + size_t(y - lo) * rowStride;
+#pragma GCC unroll 1
+                for (int x = l.tx0; x <= l.tx1; ++x) idx[c[x]++] = id;
+            }
+        }
+    };
     if (bandDirect[band] == 2) {
         // countBand counted every tile (lineCand): offsets from those counts, the offsets
         // themselves the cursors.
@@ -1663,15 +1675,7 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
             count[t] = cand[t];
             pos += cand[t];
         }
-        for (uint32_t e = e0; e < e1; ++e) {
-            const TileRect& l = br[e];
-            const uint32_t id = l.id;
-            for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
-                uint32_t* c = offset + size_t(y - lo) * n;
-#pragma GCC unroll 1
-                for (int x = l.tx0; x <= l.tx1; ++x) idx[c[x]++] = id;
-            }
-        }
+        append(offset, n);
         for (size_t t = 0, nt = size_t(nr) * n; t < nt; ++t) offset[t] -= cand[t];
         return;
     }
@@ -1699,15 +1703,7 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
             pos += run;
         }
     }
-    for (uint32_t e = e0; e < e1; ++e) {
-        const TileRect& l = br[e];
-        const uint32_t id = l.id;
-        for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
-            uint32_t* c = cur + size_t(y - lo) * stride;
-#pragma GCC unroll 1
-            for (int x = l.tx0; x <= l.tx1; ++x) idx[c[x]++] = id;
-        }
-    }
+    append(cur, stride);
 }
 
 // Some tile of the band saturates: lights in ascending id, each written into the tiles of its
