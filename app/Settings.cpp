@@ -142,7 +142,8 @@ std::string rendererNote(const Settings& s) {
     }
     if (s.renderer == "tiled-cpu" && s.depthBounds != "off")
         add(std::string("depth_bounds ") + s.depthBounds + ": the GPU shortens the CPU lists to the lights near each tile's opaque depth "
-            "(gpu_tiling_ms); stats are the CPU lists', the count overlay the refined ones; transparent surfaces use the CPU lists" +
+            "(gpu_tiling_ms); tile_depth caps the CPU lists before that test (what the CPU drops stays dropped); stats are the CPU "
+            "lists', the count overlay the refined ones; transparent surfaces use the CPU lists" +
             (s.cpuLayout == "texture3d" ? "; the refinement reads the compact upload, so cpu_layout texture3d does not apply" : ""));
     if (s.renderer == "tiled-gpu-atomic" && s.overflow == "importance") add("overflow importance is not implemented by the atomic tiler: using drop");
     if (s.renderer == "forward") add("forward: every fragment x every light, no tiles (the ground truth)");

@@ -18,6 +18,8 @@
 // compact upload; texture3d is not uploaded then) and are for opaque surfaces: the transparent
 // draws read the CPU lists as uploaded. Timed into gpu_tiling_ms; the stats (mean / max tile
 // lights, saturation) stay the CPU lists', the overlays and tileLists() show the refined ones.
+// The tile depth caps the CPU lists, before the depth test (tiled-gpu caps after it): the CPU
+// lists stay bounded (tiles x depth), and what they drop is reported as dropped.
 #pragma once
 #include "CpuBinner.h"
 #include "Renderer.h"
