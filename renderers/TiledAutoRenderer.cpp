@@ -51,7 +51,14 @@ void TiledAutoRenderer::render(FrameContext& ctx) {
         ctx.stats.cpuTilingMs = cpuMs;
     } else {
         mCpu.render(ctx);                  // active: CPU binning + upload + shading
+        // (the shadow's delayed stats readback would overwrite the shaded lists' stats)
+        const FrameStats active = ctx.stats;
         mGpu.cullOnly(ctx);                // shadow: GPU culling, timed
+        ctx.stats.visibleLights = active.visibleLights;
+        ctx.stats.maxTileLights = active.maxTileLights;
+        ctx.stats.meanTileLights = active.meanTileLights;
+        ctx.stats.saturatedTiles = active.saturatedTiles;
+        ctx.stats.droppedRefs = active.droppedRefs;
     }
     ctx.stats.activeTiler = mUseGpu ? 1.0 : 0.0;
     // GPU timings arrive a few frames late: compare with the latest finished one.

@@ -48,6 +48,25 @@ TEST(TilerComparison, BothTilersTimedEveryFrameAndImageIsForward) {
     }
 }
 
+// The stats (lights per tile, saturation) are the shaded lists', not the shadow tiler's: tiled-cpu
+// with depth bounds (its GPU shadow culls by depth, so its lists are shorter) records what
+// tiled-cpu alone records.
+TEST(TilerComparison, StatsAreTheActiveTilersLists) {
+    Settings s = base();
+    s.renderer = "tiled-cpu";
+    s.depthBounds = "minmax";
+    std::vector<FrameRecord> alone, compared;
+    renderFrames(s, 5, &alone);
+    s.compareTilers = true;
+    renderFrames(s, 5, &compared);
+    ASSERT_EQ(alone.size(), compared.size());
+    for (size_t i = 0; i < alone.size(); ++i) {
+        EXPECT_EQ(compared[i].stats.meanTileLights, alone[i].stats.meanTileLights) << "frame " << i;
+        EXPECT_EQ(compared[i].stats.maxTileLights, alone[i].stats.maxTileLights) << "frame " << i;
+        EXPECT_EQ(compared[i].stats.droppedRefs, alone[i].stats.droppedRefs) << "frame " << i;
+    }
+}
+
 TEST(TiledAuto, RendersTheForwardImageAndRecordsTheActiveTiler) {
     Settings s = base();
     auto ref = renderFrames(s, 1, nullptr);
