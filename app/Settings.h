@@ -37,6 +37,7 @@ struct Settings {
     std::string depthBounds = "off";         // off | minmax | bitmask (GPU tilers)
     std::string cpuTiler = "fast";
     std::string cpuLayout = "compact";
+    bool rowSpans = true;                    // tiled-cpu, sphere bounds: per-row spans (BinningOptions::refineRows)
     int cpuThreads = 0;                      // 0 = all cores
     int tileMemoryBudgetMb = 2048;           // fixed-depth tile lists larger than this are refused
     // Clustered

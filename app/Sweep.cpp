@@ -489,7 +489,7 @@ std::string measurementKey(const Settings& s) {
         const std::string key = f.key, g = f.group;
         bool ignored = key == "depth_bounds" ? !t.depthBounds
                                              : (!t.tiles && g == "Tiling") || (!t.clusters && g == "Clustered") ||
-                                                   (!t.cpuTiler && !s.compareTilers && (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads"));
+                                                   (!t.cpuTiler && !s.compareTilers && (key == "cpu_tiler" || key == "cpu_layout" || key == "cpu_threads" || key == "row_spans"));
         if (ignored && key != "tile_memory_budget_mb") std::visit([&](auto m) { c.*m = d.*m; }, f.member);
     }
     return toJson(c).dump();

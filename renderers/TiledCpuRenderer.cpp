@@ -52,6 +52,7 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
     // texture3d: the depth axis is bounded by the GL limit (layer 0 holds the count).
     if (s.cpuLayout == "texture3d" && o.tileDepth + 1 > uint32_t(mMax3d)) o.tileDepth = uint32_t(mMax3d - 1);
     o.threads = s.cpuThreads;
+    o.refineRows = s.rowSpans;
     mBinner.setOptions(o);
     binning::TileGrid grid = binning::TileGrid::make(uint32_t(ctx.targets.width()), uint32_t(ctx.targets.height()), uint32_t(s.tileSize));
     auto t0 = Clock::now();

@@ -3,6 +3,8 @@
 // and, with a small tile depth, every differing pixel lies in a tile that dropped lights.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "GlTestEnv.h"
 #include "TileGrid.h"
 
@@ -84,4 +86,33 @@ TEST(TiledCpu, DifferencesOnlyInTilesThatDropped) {
     }
     EXPECT_GT(differing, 0) << "saturation should be visible";
     EXPECT_EQ(outside, 0) << "pixels differ in tiles that dropped nothing";
+}
+
+// row_spans: off, the renderer's lists are the whole-rect lists (the binner with refineRows off,
+// as sets); on, a subset of them with fewer entries; the image is forward's either way.
+TEST(TiledCpu, RowSpansSettingNarrowsTheLists) {
+    Settings s = base();
+    s.renderer = "forward";
+    const Frame ref = render(s, true);
+    s.renderer = "tiled-cpu";
+    s.rowSpans = false;
+    test::TestLab t(s, test::roomLights(uint32_t(s.lights), 7, 1.5f, 3.5f));
+    const binning::TileLists rects = t.renderLists();
+    const binning::TileLists expected = test::cpuLists(t.lab, s);
+    ASSERT_EQ(rects.count.size(), expected.count.size());
+    for (uint32_t i = 0; i < rects.count.size(); ++i) {
+        auto a = rects.list(i), b = expected.list(i);
+        EXPECT_EQ(std::vector<uint32_t>(a.begin(), a.end()), std::vector<uint32_t>(b.begin(), b.end())) << "tile " << i;
+    }
+    EXPECT_EQ(test::diffImages(ref.image, t.lab.targets().readLdr(), 1).differing, 0);
+    s.rowSpans = true;
+    t.set(s, test::roomLights(uint32_t(s.lights), 7, 1.5f, 3.5f), nullptr);
+    const binning::TileLists rows = t.renderLists();
+    ASSERT_EQ(rows.count.size(), rects.count.size());
+    for (uint32_t i = 0; i < rows.count.size(); ++i) {
+        auto a = rows.list(i), b = rects.list(i);
+        for (uint32_t id : a) EXPECT_NE(std::find(b.begin(), b.end(), id), b.end()) << "tile " << i << " light " << id;
+    }
+    EXPECT_LT(rows.totalRefs(), rects.totalRefs()) << "the rows should narrow some lights in the room";
+    EXPECT_EQ(test::diffImages(ref.image, t.lab.targets().readLdr(), 1).differing, 0);
 }
