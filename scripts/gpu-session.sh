@@ -177,13 +177,13 @@ case "$STAGE" in
   D)   # session 11 (< 330 s): issue 7's 2000-light comparison with tiled-cpu's depth bounds (its CPU
        # lists refined on the GPU) beside tiled-gpu's, both scenes, MSAA 1/4, transparency on/off, in
        # two rounds; between them the atrium at 1k-16k lights (tiled-cpu / tiled-gpu / clustered)
-    sweep 150 r2000-round1 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
+    sweep 120 r2000-round1 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
       --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
-    sweep 60 atrium-lights assets/sweeps/gpu-clustered.json --sweep-axis renderer=tiled-cpu,tiled-gpu,clustered \
+    sweep 45 atrium-lights assets/sweeps/gpu-clustered.json --sweep-axis renderer=tiled-cpu,tiled-gpu,clustered \
       --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384 --sweep-axis tile_size=16
-    sweep 150 r2000-round2 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
+    sweep 120 r2000-round2 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
       --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
-    timeout 40 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
+    timeout 30 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
       --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
     ;;
   C)
