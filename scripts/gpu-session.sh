@@ -25,6 +25,7 @@
 #   T: the transparent A/B and the 1M radius sweep only (< 220 s)
 #   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
 #   D: session 11: the renderers at 2000 lights with tiled-cpu's GPU-refined depth bounds (< 330 s)
+#   E: stage D's first round and the CPU cases (< 170 s)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -182,6 +183,12 @@ case "$STAGE" in
     sweep 45 atrium-lights assets/sweeps/gpu-clustered.json --sweep-axis renderer=tiled-cpu,tiled-gpu,clustered \
       --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384 --sweep-axis tile_size=16
     sweep 120 r2000-round2 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
+      --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
+    timeout 30 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
+      --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+    ;;
+  E)   # stage D's first round and the CPU cases only (< 170 s), for a short device budget
+    sweep 120 r2000-round1 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
       --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
     timeout 30 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
       --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
