@@ -16,6 +16,12 @@ TileDepthBounds::TileDepthBounds(const std::string& owner)
     mBuffer = gl::makeBuffer(mName, 16, nullptr, 0);
 }
 
+uint32_t TileDepthBounds::parseMode(const std::string& s) {
+    if (s == "minmax") return TL_DEPTHB_MINMAX;
+    if (s == "bitmask") return TL_DEPTHB_BITMASK;
+    return TL_DEPTHB_OFF;
+}
+
 bool TileDepthBounds::reload(bool force) {
     if (force) {
         mSS.build();
@@ -47,8 +53,8 @@ void TileDepthBounds::run(FrameContext& ctx, const binning::TileGrid& grid, uint
 }
 
 std::vector<glm::vec2> TileDepthBounds::read(uint32_t tiles) const {
-    std::vector<glm::vec4> d(tiles);
     if (size_t(tiles) * 16 > mBytes) return {};
+    std::vector<glm::vec4> d(tiles);
     glGetNamedBufferSubData(mBuffer.id(), 0, GLsizeiptr(d.size() * 16), d.data());
     std::vector<glm::vec2> out(d.size());
     for (size_t t = 0; t < d.size(); ++t) out[t] = glm::vec2(d[t].x, d[t].y);

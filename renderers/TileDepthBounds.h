@@ -20,6 +20,8 @@ namespace tl {
 class TileDepthBounds {
 public:
     explicit TileDepthBounds(const std::string& owner);
+    // Settings::depthBounds ("off" | "minmax" | "bitmask") as TL_DEPTHB_OFF / _MINMAX / _BITMASK.
+    static uint32_t parseMode(const std::string& s);
     // Reduces `depthTexture` (window depth with the targets' sample count; 0 = the targets' own
     // depth buffer) per tile of `grid`; mode = TL_DEPTHB_MINMAX or TL_DEPTHB_BITMASK. Ends with
     // a shader-storage barrier. Without a good program the whole range is written instead (an

@@ -197,8 +197,7 @@ void TiledCpuRenderer::render(FrameContext& ctx) {
     gl::DebugGroup g("tiled-cpu");
     mRefinedListsValid = false;
     binLights(ctx);
-    const std::string& db = ctx.settings.depthBounds;
-    const uint32_t depthMode = db == "minmax" ? TL_DEPTHB_MINMAX : db == "bitmask" ? TL_DEPTHB_BITMASK : TL_DEPTHB_OFF;
+    const uint32_t depthMode = TileDepthBounds::parseMode(ctx.settings.depthBounds);
     // (without a good refine program: the CPU lists unrefined, still correct)
     const bool refined = depthMode != TL_DEPTHB_OFF && mRefine.valid();
     const bool tex3d = ctx.settings.cpuLayout == "texture3d" && !refined;

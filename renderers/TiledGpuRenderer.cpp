@@ -23,12 +23,6 @@ namespace {
 // Unbounded lists: first capacity guess (entries) before any readback, and its ceiling.
 constexpr uint64_t INITIAL_CAPACITY_CAP = 4u << 20;   // 4 Mi entries = 16 MiB
 
-uint32_t parseDepthMode(const std::string& s) {
-    if (s == "minmax") return TL_DEPTHB_MINMAX;
-    if (s == "bitmask") return TL_DEPTHB_BITMASK;
-    return TL_DEPTHB_OFF;
-}
-
 uint32_t divUp(uint32_t a, uint32_t b) { return (a + b - 1) / b; }
 
 }  // namespace
@@ -154,7 +148,7 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     mUnbounded = policy == binning::OverflowPolicy::Unbounded;
     mImportance = policy == binning::OverflowPolicy::Importance;
     mDepth = uint32_t(std::max(1, s.tileDepth));
-    mDepthMode = parseDepthMode(s.depthBounds);
+    mDepthMode = TileDepthBounds::parseMode(s.depthBounds);
     // Transparent lists of their own: with depth bounds (the opaque lists are then not valid for
     // them), or always when asked (tiled-deferred) and the range programs are there.
     const bool transparent = s.transparency && ctx.scene.hasTransparent();
