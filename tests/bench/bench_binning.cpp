@@ -11,7 +11,8 @@
 // frame with the thesis loop and with the fast variant (all cores), in alternating order, each
 // timed on its own; counters thesis_us / fast_us (means) and speedup = their ratio. On a machine
 // whose speed drifts (a VM: up to 1.5x within minutes) this ratio is steadier than two separate
-// cases' times, which are measured minutes apart.
+// cases' times, which are measured minutes apart. goal/.../T1: the same with the fast variant on
+// one thread (what ThreadChoice picks at 2000 lights where waking a worker costs more than it brings).
 // paced/<scene>/<variant>[/sphere+rows]/S16/L<lights>[/T<threads>]: one bin() per "frame", the calling thread
 // busy for 2 ms in between (the rest of a frame), so the pool's workers have gone to sleep when
 // it starts, as in the app; the time of bin() alone. Back-to-back cases find them still spinning.
@@ -122,7 +123,7 @@ void add(const Case& c)
     benchmark::RegisterBenchmark(caseName(c).c_str(), runCase, c)->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
 
-void runGoal(benchmark::State& state, SceneKind kind, uint32_t count)
+void runGoal(benchmark::State& state, SceneKind kind, uint32_t count, int fastThreads)
 {
     const BenchScene& s = scene(kind, count);
     const TileGrid grid = TileGrid::make(1920, 1080, 16);
@@ -135,6 +136,7 @@ void runGoal(benchmark::State& state, SceneKind kind, uint32_t count)
     o.variant = CpuTilerVariant::Thesis;
     thesis.setOptions(o);
     o.variant = CpuTilerVariant::Fast;
+    o.threads = fastThreads;
     fast.setOptions(o);
     TileLists a, b;
     thesis.bin(s.lights, s.view, s.proj, grid, a);
@@ -235,7 +237,8 @@ int main(int argc, char** argv)
         for (uint32_t lights : {2000u, 100000u}) {
             const std::string name = std::string("goal/") + (k == SceneKind::Courtyard ? "courtyard" : "landscape") +
                                      "/S16/L" + std::to_string(lights);
-            benchmark::RegisterBenchmark(name.c_str(), runGoal, k, lights)->UseManualTime()->Unit(benchmark::kMicrosecond);
+            benchmark::RegisterBenchmark(name.c_str(), runGoal, k, lights, 0)->UseManualTime()->Unit(benchmark::kMicrosecond);
+            benchmark::RegisterBenchmark((name + "/T1").c_str(), runGoal, k, lights, 1)->UseManualTime()->Unit(benchmark::kMicrosecond);
         }
     for (SceneKind k : {SceneKind::Courtyard, SceneKind::Landscape}) {
         const std::string sc = k == SceneKind::Courtyard ? "courtyard" : "landscape";
