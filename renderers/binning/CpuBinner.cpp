@@ -892,6 +892,61 @@ bool setVectorRowSweep(bool allowed)
     return rowSweepEnabled();
 }
 
+#if defined(TL_ROW_SWEEP_AVX512)
+// countScreen's sums (binFastRects on one thread): d = the difference grid, (rows + 1) x stride
+// (stride a multiple of 16); cand = rows x n tiles (16 slack at its end); per row the candidates'
+// sum, the sum of min(candidates, depth) and whether one exceeds depth.
+typedef int32_t VI16 __attribute__((vector_size(64)));
+typedef int32_t VI16u __attribute__((vector_size(64), aligned(4)));
+
+__attribute__((target("avx512f"))) inline VI16 scan16(VI16 v)   // inclusive prefix sum over the lanes
+{
+    const VI16 z = {};
+    v += __builtin_shuffle(v, z, VI16{16, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14});
+    v += __builtin_shuffle(v, z, VI16{16, 16, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13});
+    v += __builtin_shuffle(v, z, VI16{16, 16, 16, 16, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+    v += __builtin_shuffle(v, z, VI16{16, 16, 16, 16, 16, 16, 16, 16, 0, 1, 2, 3, 4, 5, 6, 7});
+    return v;
+}
+
+__attribute__((target("avx512f"))) inline int32_t hsum16(VI16 v)
+{
+    v += __builtin_shuffle(v, VI16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7});
+    v += __builtin_shuffle(v, VI16{4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3});
+    v += __builtin_shuffle(v, VI16{2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1});
+    v += __builtin_shuffle(v, VI16{1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0});
+    return v[0];
+}
+
+__attribute__((target("avx512f"))) void countScreenAvx512(int32_t* d, uint32_t stride, uint32_t n, uint32_t rows,
+                                                          uint32_t depth, uint32_t* cand, RowStats* stats)
+{
+    for (uint32_t y = 1; y < rows; ++y) {
+        VI16u* a = reinterpret_cast<VI16u*>(d + size_t(y) * stride);
+        const VI16u* above = reinterpret_cast<const VI16u*>(d + size_t(y - 1) * stride);
+        for (uint32_t k = 0; k < stride / 16; ++k) a[k] += above[k];
+    }
+    const VI16 lastLane = {15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15};
+    const VI16 vdepth = VI16{} + int32_t(std::min<uint32_t>(depth, 0x7fffffffu));
+    for (uint32_t y = 0; y < rows; ++y) {
+        const VI16u* row = reinterpret_cast<const VI16u*>(d + size_t(y) * stride);
+        VI16u* out = reinterpret_cast<VI16u*>(cand + size_t(y) * n);
+        VI16 carry = {}, sum = {}, kept = {}, over = {};
+        for (uint32_t k = 0; k * 16 < n; ++k) {
+            const VI16 v = scan16(row[k]) + carry;
+            carry = __builtin_shuffle(v, lastLane);
+            out[k] = v;   // (rows overrun into the next row, written after: lanes past n are 0)
+            sum += v;
+            kept += v < vdepth ? v : vdepth;
+            over |= v > vdepth;
+        }
+        stats[y].ids = uint32_t(hsum16(sum));
+        stats[y].kept = uint32_t(hsum16(kept));
+        stats[y].saturates = hsum16(over) != 0;
+    }
+}
+#endif
+
 // ---- Impl -------------------------------------------------------------------------------
 struct CpuBinner::Impl {
     BinningOptions options;
@@ -932,6 +987,10 @@ struct CpuBinner::Impl {
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
+    // binFastRects on one thread: the whole screen's 2D difference grid ((rows + 1) x screenStride,
+    // four updates per rect) and the rects per row (four interleaved difference arrays of rows + 1),
+    // written by the copy phase, read by countScreen
+    std::vector<int32_t> screenDiff, screenRowDiff;
     Phases phases;                           // both fast paths
     std::vector<Scratch> scratch;            // one per thread
     // thesis
@@ -998,6 +1057,9 @@ struct CpuBinner::Impl {
     void packLines(uint32_t lines, TileLists& out);
     void compactHeaders(uint32_t line, size_t firstTile, uint32_t tiles, uint32_t depth, TileLists& out) const;
     void countBand(uint32_t band, Scratch& s, const FrameCtx& f);
+    uint32_t screenStride = 0;   // screenDiff's row stride: tilesX + 1 rounded up to 16
+    void copyCountChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f);
+    void countScreen(const FrameCtx& f);
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1501,6 +1563,63 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     }
 }
 
+// binFastRects on one thread, the copy phase of chunk c (rects e0..e1-1): each rect copied into
+// the band lists of the bands it spans (as with several threads), its four corners added to the
+// whole screen's difference grid and its rows to the per-row one, its width to each band's.
+void CpuBinner::Impl::copyCountChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f)
+{
+    const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
+    uint32_t* cur = chunkCursors(s, c, bands);
+    int32_t* __restrict d = screenDiff.data();
+    int32_t* __restrict rd = screenRowDiff.data();
+    uint64_t* __restrict widths = bandWidths.data();
+    TileRect* __restrict dst = bandRects.data();
+    for (size_t e = e0; e < e1; ++e) {
+        const TileRect r = rects[e];
+        const uint32_t x0 = uint32_t(r.tx0), x1 = uint32_t(r.tx1) + 1, y0 = uint32_t(r.ty0), y1 = uint32_t(r.ty1) + 1;
+        d[size_t(y0) * stride + x0] += 1;
+        d[size_t(y0) * stride + x1] -= 1;
+        d[size_t(y1) * stride + x0] -= 1;
+        d[size_t(y1) * stride + x1] += 1;
+        int32_t* q = rd + (e & 3) * rstride;   // (four copies: consecutive rects mostly share rows)
+        ++q[y0];
+        --q[y1];
+        for (uint32_t b = y0 >> BAND_SHIFT, b1 = uint32_t(r.ty1) >> BAND_SHIFT; b <= b1; ++b) {
+            dst[cur[b]++] = r;
+            widths[b] += x1 - x0;
+        }
+    }
+}
+
+// binFastRects on one thread, the count phase: every tile's candidates (lineCand) from the
+// whole-screen difference grid -- down the columns, then a prefix sum along each row, 16 tiles per
+// AVX-512 step (in-register scan, the carry broadcast from the last lane) -- and what countBand gives
+// per row and band: rowLights, rowStats, lineKept, bandDirect (2 where no tile saturates; the
+// direct bands' widths were summed by copyCountChunk). Padding lanes (x >= tilesX) hold 0: every
+// row of the grid sums to 0.
+void CpuBinner::Impl::countScreen(const FrameCtx& f)
+{
+#if defined(TL_ROW_SWEEP_AVX512)
+    countScreenAvx512(screenDiff.data(), screenStride, f.grid.tilesX, f.grid.tilesY, f.depth, lineCand.data(),
+                      rowStats.data());
+#endif
+    const uint32_t rows = f.grid.tilesY, rstride = rows + 1;
+    const int32_t* rd = screenRowDiff.data();
+    uint32_t lights = 0;
+    for (uint32_t b = 0; b < bandCount; ++b) {
+        const uint32_t r0 = b * bandRows, r1 = std::min(rows, r0 + bandRows);
+        uint64_t kept = 0;
+        bool saturates = false;
+        for (uint32_t r = r0; r < r1; ++r) {
+            rowLights[r] = lights += uint32_t(rd[r] + rd[rstride + r] + rd[2 * rstride + r] + rd[3 * rstride + r]);
+            kept += rowStats[r].kept;
+            saturates |= rowStats[r].saturates;
+        }
+        lineKept[b] = kept;
+        bandDirect[b] = saturates ? 0 : 2;
+    }
+}
+
 // The fill pass's units, once every band's total is known: a band costs about the ids it keeps
 // plus its rects. With a few bands per thread one heavy band (a crowded horizon) would leave the
 // others idle at the end, so a direct band dearer than a share of the total is cut into pieces
@@ -1828,6 +1947,23 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(bandDirect, bandCount);
     growTo(bandWidths, bandCount);
     const uint32_t bands = bandCount;
+    // One thread: the counts of every tile from one difference grid of the whole screen, its
+    // updates made as the rects are copied (once per rect, not per band it spans; no coarse
+    // pre-check, no per-band set-up), instead of countBand per band. Same lists: only who counts
+    // changes. (With several threads each band counts its own: bands are what they share out.)
+    // (AVX-512: the grid's sums 16 tiles per step; its lanes' row sums must stay within int32.)
+    const uint32_t n = f.grid.tilesX;
+    const bool wholeScreen = threads == 1 && rowSweepEnabled() && uint64_t(lights.size()) * ((n + 15) / 16) < (1u << 31);
+    if (wholeScreen) {
+        screenStride = (n + 1 + 15) & ~15u;
+        const size_t cells = size_t(rows + 1) * screenStride;
+        growTo(screenDiff, cells);
+        growTo(lineCand, size_t(rows) * n + 16);   // (countScreen's last 16-tile store of a row overruns it)
+        std::fill(screenDiff.begin(), screenDiff.begin() + cells, 0);
+        growTo(screenRowDiff, size_t(4) * (rows + 1));
+        std::fill(screenRowDiff.begin(), screenRowDiff.begin() + 4 * (rows + 1), 0);
+        std::fill(bandWidths.begin(), bandWidths.begin() + bands, 0);
+    }
     // Four phases, each a set of tasks; the thread that finishes a phase's last task runs the
     // step between it and the next phase, then opens the next one (Phases::run).
     auto region = [&](int tid) {
@@ -1842,6 +1978,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
+            if (wholeScreen) return copyCountChunk(c, split.begin(c), chunkEnd[c], sc, f);
             uint32_t* cur = chunkCursors(sc, c, bands);
             for (size_t e = split.begin(c); e < chunkEnd[c]; ++e)
                 for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
@@ -1849,7 +1986,10 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         }, [] {});
         // 2: per band, the counts (dearest bands first: with a handful of bands per thread, the
         //    order decides how evenly the threads finish) | each band's start, the fill's units
-        phases.run(2, [&] { return bands; }, [&](uint32_t k) { countBand(bandOrder[k], sc, f); }, [&] {
+        phases.run(2, [&] { return wholeScreen ? 1u : bands; }, [&](uint32_t k) {
+            if (wholeScreen) countScreen(f);
+            else countBand(bandOrder[k], sc, f);
+        }, [&] {
             packLines(bands, out);   // bands one after the other, tiles row-major inside
             planFill(threads, rows);
         });

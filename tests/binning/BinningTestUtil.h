@@ -207,4 +207,16 @@ inline bool sameLists(const TileLists& a, const TileLists& b)
     return true;
 }
 
+// The fast Drop lists are compact: tile after tile in tile order, no gap, nothing past the last
+// (what the renderers upload is indices whole).
+inline bool compactPacked(const TileLists& l)
+{
+    uint64_t pos = 0;
+    for (uint32_t t = 0; t < l.count.size(); ++t) {
+        if (l.offset[t] != pos) return false;
+        pos += l.count[t];
+    }
+    return l.indices.size() == pos;
+}
+
 }  // namespace tl::binning::test

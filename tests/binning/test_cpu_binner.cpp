@@ -355,6 +355,7 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisWithoutNearLights)
                     const TileLists b = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
                     ASSERT_TRUE(test::sameLists(a, b)) << "tile " << tileSize << " seed " << seed << " depth " << depth
                                                        << " threads " << threads;
+                    ASSERT_TRUE(test::compactPacked(b)) << "tile " << tileSize << " seed " << seed << " threads " << threads;
                     ASSERT_EQ(a.visibleLights, b.visibleLights);
                 }
             }
@@ -514,6 +515,7 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisSaturated)
                         ASSERT_TRUE(test::sameLists(a, b)) << toString(m) << " depth " << depth << " threads "
                                                            << threads << " seed " << seed << " S " << tileSize;
                         ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
+                        ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
                     }
                 }
             }
@@ -571,6 +573,7 @@ TEST(CpuBinnerDeterminism, RowSweepAndScalarPathsMatchThesis)
                         ASSERT_TRUE(test::sameLists(a, b)) << "sweep " << sweep << " refine " << refine << " depth " << depth
                                                            << " threads " << threads << " seed " << seed;
                         ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
+                        ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
                     }
                 }
                 setVectorRowSweep(true);
