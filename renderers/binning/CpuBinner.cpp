@@ -918,6 +918,20 @@ __attribute__((target("avx512f"))) inline int32_t hsum16(VI16 v)
     return v[0];
 }
 
+// out[t] = start + the sum of in[0..t) for t < count.
+__attribute__((target("avx512f"))) void exclusiveScanAvx512(const uint32_t* in, uint32_t* out, size_t count, uint32_t start)
+{
+    const VI16 lastLane = {15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15};
+    VI16 carry = VI16{} + int32_t(start);
+    for (size_t t = 0; t < count; t += 16) {
+        const __mmask16 m = count - t >= 16 ? __mmask16(0xffff) : __mmask16((1u << (count - t)) - 1u);
+        const VI16 v = (VI16)_mm512_maskz_loadu_epi32(m, in + t);
+        const VI16 inc = scan16(v) + carry;
+        _mm512_mask_storeu_epi32(out + t, m, (__m512i)(inc - v));
+        carry = __builtin_shuffle(inc, lastLane);
+    }
+}
+
 __attribute__((target("avx512f"))) void countScreenAvx512(int32_t* d, uint32_t stride, uint32_t n, uint32_t rows,
                                                           uint32_t depth, uint32_t* cand, RowStats* stats)
 {
@@ -1789,13 +1803,24 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
         // countBand counted every tile (lineCand): offsets from those counts, the offsets
         // themselves the cursors.
         const uint32_t* cand = lineCand.data() + size_t(r0 + ya) * n;
-        for (size_t t = 0, nt = size_t(nr) * n; t < nt; ++t) {
+        const size_t nt = size_t(nr) * n;
+#if defined(TL_ROW_SWEEP_AVX512)
+        if (rowSweepEnabled()) {   // (16 tiles per step; the cursors a copy of the offsets)
+            exclusiveScanAvx512(cand, offset, nt, pos);
+            std::copy_n(cand, nt, count);
+            growTo(s.cur, nt);
+            std::copy_n(offset, nt, s.cur.data());
+            append(s.cur.data(), n);
+            return;
+        }
+#endif
+        for (size_t t = 0; t < nt; ++t) {
             offset[t] = pos;
             count[t] = cand[t];
             pos += cand[t];
         }
         append(offset, n);
-        for (size_t t = 0, nt = size_t(nr) * n; t < nt; ++t) offset[t] -= cand[t];
+        for (size_t t = 0; t < nt; ++t) offset[t] -= cand[t];
         return;
     }
     growTo(s.cur, size_t(nr) * stride);

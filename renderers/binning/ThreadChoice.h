@@ -27,7 +27,7 @@ namespace tl::binning {
 
 class ThreadChoice {
 public:
-    static constexpr uint32_t PERIOD = 64, BURST = 3;
+    static constexpr uint32_t PERIOD = 256, BURST = 3;   // (a burst of the other mode: 1.2 % of the calls)
     static constexpr double SMOOTHING = 0.25;   // the mode in use: weight of its newest time
 
     // The mode for this call of `lights` lights: true = all threads. Call record() after it.
