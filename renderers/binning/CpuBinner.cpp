@@ -1656,7 +1656,8 @@ void CpuBinner::Impl::planFill(int threads, uint32_t rows)
             fillUnits.push_back({b, y, y1, pieces == 1 ? cost : kept + rects * (y1 - y) / nr});
         }
     }
-    std::stable_sort(fillUnits.begin(), fillUnits.end(), [](const FillUnit& a, const FillUnit& b) { return a.cost > b.cost; });
+    if (threads > 1)   // (one thread takes them all in any order)
+        std::stable_sort(fillUnits.begin(), fillUnits.end(), [](const FillUnit& a, const FillUnit& b) { return a.cost > b.cost; });
 }
 
 // Pass 2 of a band, once every band's total is known (packLines):
@@ -1999,7 +2000,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
             rectsChunk(lights, split.begin(c), split.begin(c + 1), f, c, sc, rowCount.data() + size_t(c) * bands);
         }, [&] {
             growTo(bandRects, chunkLineStarts(chunks, bands, bandStart.data()));
-            orderBands([&](uint32_t b) { return uint64_t(bandStart[b + 1] - bandStart[b]); });
+            if (!wholeScreen) orderBands([&](uint32_t b) { return uint64_t(bandStart[b + 1] - bandStart[b]); });
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
