@@ -46,7 +46,11 @@
 //           appends at per-tile counts, whichever of the two cost models is cheaper for the band
 //           (short spans in crowded rows: appends; without AVX-512: always appends); a heavy
 //           direct band is filled in pieces of rows by several threads
-//           (TILELAB_CPU_SPLIT_BANDS=0: whole bands). Same lists either way
+//           (TILELAB_CPU_SPLIT_BANDS=0: whole bands). On one thread (AVX-512) the per-tile
+//           counts come instead from one difference grid of the whole screen, four updates per
+//           rect as it is copied into its bands, then AVX-512 prefix sums (no per-band pass);
+//           a direct band counted per tile gets its offsets by an AVX-512 exclusive scan of the
+//           counts (any thread count). Same lists either way
 //           (TILELAB_CPU_AVX512=0 / setVectorRowSweep(false) turn the vector paths off).
 //   Fast, otherwise (refineRows, Importance, Unbounded):
 //           the same phases of claimed tasks as above (the caller never waits for a worker):
