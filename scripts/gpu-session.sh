@@ -54,6 +54,14 @@ bench_binning() {   # bench_binning CAP_S: issue 3's goal cases on this machine'
   echo "bench_binning: rc=$?" >> "$OUT/log.txt"
   pack
 }
+renderers2000() {   # renderers2000 ROUND: stages D / E, the renderers at 2000 lights with every depth-bounds mode
+  sweep 120 "r2000-round$1" assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
+    --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
+}
+bench_goal() {   # stages D / E: issue 3's goal cases on this machine's cores, briefly
+  timeout 30 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
+    --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+}
 transparent_ab() {   # transparent_ab CAP_S: session 9's transparent lists by their own range, on / off, alternated
   local t0=$SECONDS
   for r in 1 2; do
@@ -178,20 +186,15 @@ case "$STAGE" in
   D)   # session 11 (< 330 s): issue 7's 2000-light comparison with tiled-cpu's depth bounds (its CPU
        # lists refined on the GPU) beside tiled-gpu's, both scenes, MSAA 1/4, transparency on/off, in
        # two rounds; between them the atrium at 1k-16k lights (tiled-cpu / tiled-gpu / clustered)
-    sweep 120 r2000-round1 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
-      --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
+    renderers2000 1
     sweep 45 atrium-lights assets/sweeps/gpu-clustered.json --sweep-axis renderer=tiled-cpu,tiled-gpu,clustered \
       --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384 --sweep-axis tile_size=16
-    sweep 120 r2000-round2 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
-      --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
-    timeout 30 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
-      --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+    renderers2000 2
+    bench_goal
     ;;
   E)   # stage D's first round and the CPU cases only (< 170 s), for a short device budget
-    sweep 120 r2000-round1 assets/sweeps/gpu-renderers.json --sweep-axis scene=atrium,landscape --sweep-axis lights=2000 \
-      --sweep-axis renderer=deferred,tiled-cpu,tiled-gpu,clustered,tiled-deferred --sweep-axis depth_bounds=off,minmax,bitmask
-    timeout 30 gpurun/bench_binning --benchmark_filter='goal/|(landscape|courtyard)/(thesis|fast)/sphere/drop/S16/L2000(/T1)?/real' \
-      --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
+    renderers2000 1
+    bench_goal
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384

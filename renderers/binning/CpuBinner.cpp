@@ -1072,7 +1072,7 @@ struct CpuBinner::Impl {
     void compactHeaders(uint32_t line, size_t firstTile, uint32_t tiles, uint32_t depth, TileLists& out) const;
     void countBand(uint32_t band, Scratch& s, const FrameCtx& f);
     uint32_t screenStride = 0;   // screenDiff's row stride: tilesX + 1 rounded up to 16
-    void copyCountChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f);
+    template <bool Count> void copyChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f);
     void countScreen(const FrameCtx& f);
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1577,10 +1577,12 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     }
 }
 
-// binFastRects on one thread, the copy phase of chunk c (rects e0..e1-1): each rect copied into
-// the band lists of the bands it spans (as with several threads), its four corners added to the
-// whole screen's difference grid and its rows to the per-row one, its width to each band's.
-void CpuBinner::Impl::copyCountChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f)
+// binFastRects, the copy phase of chunk c (rects e0..e1-1): each rect copied into the band lists
+// of the bands it spans (chunk order + ascending slots = ascending id). Count (one thread,
+// countScreen next): also its four corners added to the whole screen's difference grid, its rows
+// to the per-row one and its width to each band's.
+template <bool Count>
+void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f)
 {
     const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
     uint32_t* cur = chunkCursors(s, c, bands);
@@ -1591,16 +1593,18 @@ void CpuBinner::Impl::copyCountChunk(uint32_t c, size_t e0, size_t e1, Scratch& 
     for (size_t e = e0; e < e1; ++e) {
         const TileRect r = rects[e];
         const uint32_t x0 = uint32_t(r.tx0), x1 = uint32_t(r.tx1) + 1, y0 = uint32_t(r.ty0), y1 = uint32_t(r.ty1) + 1;
-        d[size_t(y0) * stride + x0] += 1;
-        d[size_t(y0) * stride + x1] -= 1;
-        d[size_t(y1) * stride + x0] -= 1;
-        d[size_t(y1) * stride + x1] += 1;
-        int32_t* q = rd + (e & 3) * rstride;   // (four copies: consecutive rects mostly share rows)
-        ++q[y0];
-        --q[y1];
+        if constexpr (Count) {
+            d[size_t(y0) * stride + x0] += 1;
+            d[size_t(y0) * stride + x1] -= 1;
+            d[size_t(y1) * stride + x0] -= 1;
+            d[size_t(y1) * stride + x1] += 1;
+            int32_t* q = rd + (e & 3) * rstride;   // (four copies: consecutive rects mostly share rows)
+            ++q[y0];
+            --q[y1];
+        }
         for (uint32_t b = y0 >> BAND_SHIFT, b1 = uint32_t(r.ty1) >> BAND_SHIFT; b <= b1; ++b) {
             dst[cur[b]++] = r;
-            widths[b] += x1 - x0;
+            if constexpr (Count) widths[b] += x1 - x0;
         }
     }
 }
@@ -1609,7 +1613,7 @@ void CpuBinner::Impl::copyCountChunk(uint32_t c, size_t e0, size_t e1, Scratch& 
 // whole-screen difference grid -- down the columns, then a prefix sum along each row, 16 tiles per
 // AVX-512 step (in-register scan, the carry broadcast from the last lane) -- and what countBand gives
 // per row and band: rowLights, rowStats, lineKept, bandDirect (2 where no tile saturates; the
-// direct bands' widths were summed by copyCountChunk). Padding lanes (x >= tilesX) hold 0: every
+// direct bands' widths were summed by copyChunk). Padding lanes (x >= tilesX) hold 0: every
 // row of the grid sums to 0.
 void CpuBinner::Impl::countScreen(const FrameCtx& f)
 {
@@ -2004,11 +2008,8 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
-            if (wholeScreen) return copyCountChunk(c, split.begin(c), chunkEnd[c], sc, f);
-            uint32_t* cur = chunkCursors(sc, c, bands);
-            for (size_t e = split.begin(c); e < chunkEnd[c]; ++e)
-                for (uint32_t b = uint32_t(rects[e].ty0) >> BAND_SHIFT, b1 = uint32_t(rects[e].ty1) >> BAND_SHIFT; b <= b1; ++b)
-                    bandRects[cur[b]++] = rects[e];
+            if (wholeScreen) copyChunk<true>(c, split.begin(c), chunkEnd[c], sc, f);
+            else copyChunk<false>(c, split.begin(c), chunkEnd[c], sc, f);
         }, [] {});
         // 2: per band, the counts (dearest bands first: with a handful of bands per thread, the
         //    order decides how evenly the threads finish) | each band's start, the fill's units
