@@ -26,6 +26,8 @@
 #   8: the CPU benchmark only (< 150 s): issue 3's cases, thread scaling to 8, band pieces on / off
 #   D: session 11: the renderers at 2000 lights with tiled-cpu's GPU-refined depth bounds (< 330 s)
 #   E: stage D's first round and the CPU cases (< 170 s)
+#   M: session 14 (< 200 s): 1M atrium lights at r = 0.3 / 0.4 / 0.5 m (tiled-deferred, tiled-gpu,
+#      clustered; depth bounds off / bitmask), Sponza at 256 / 1024 lights x the renderers (the bar)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -195,6 +197,14 @@ case "$STAGE" in
   E)   # stage D's first round and the CPU cases only (< 170 s), for a short device budget
     renderers2000 1
     bench_goal
+    ;;
+  M)
+    sweep 110 million-radius assets/sweeps/gpu-tiling.json --sweep-axis scene=atrium --sweep-axis lights=1000000 \
+      --sweep-axis renderer=tiled-deferred,tiled-gpu,clustered --sweep-axis depth_bounds=off,bitmask \
+      --sweep-axis light_radius=0.3,0.4,0.5
+    sweep 80 sponza assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=256,1024 \
+      --sweep-axis renderer=forward,deferred,tiled-cpu,tiled-gpu,tiled-deferred,clustered \
+      --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384
