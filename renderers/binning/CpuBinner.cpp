@@ -1408,10 +1408,13 @@ struct CpuBinner::Impl {
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
-    // binFastRects on one thread: the whole screen's 2D difference grid ((rows + 1) x screenStride,
+    // binFastRects (one thread, or several with many rects): the whole screen's 2D difference grid ((rows + 1) x screenStride,
     // four updates per rect) and the rects per row (four interleaved difference arrays of rows + 1),
     // written by the copy phase, read by countScreen
+    // (one copy of each per thread, and of bandWidths: screenCopies; a copy is zeroed by its thread
+    // when it first copies a chunk of the frame, screenUsed)
     std::vector<int32_t> screenDiff, screenRowDiff;
+    std::vector<uint8_t> screenUsed;
     Phases phases;                           // both fast paths
     std::vector<Scratch> scratch;            // one per thread
     // thesis
@@ -1479,7 +1482,9 @@ struct CpuBinner::Impl {
     void compactHeaders(uint32_t line, size_t firstTile, uint32_t tiles, uint32_t depth, TileLists& out) const;
     void countBand(uint32_t band, Scratch& s, const FrameCtx& f);
     uint32_t screenStride = 0;   // screenDiff's row stride: tilesX + 1 rounded up to 16
-    template <bool Count> void copyChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f);
+    size_t screenCells = 0;      // one copy of screenDiff: (tilesY + 1) * screenStride
+    uint32_t screenCopies = 1;   // copies of screenDiff / screenRowDiff / bandWidths (the threads')
+    template <bool Count> void copyChunk(uint32_t c, size_t e0, size_t e1, int tid, Scratch& s, const FrameCtx& f);
     void countScreen(const FrameCtx& f);
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1990,13 +1995,20 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
 // countScreen next): also its four corners added to the whole screen's difference grid, its rows
 // to the per-row one and its width to each band's.
 template <bool Count>
-void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, const FrameCtx& f)
+void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, int tid, Scratch& s, const FrameCtx& f)
 {
     const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
     uint32_t* cur = chunkCursors(s, c, bands);
-    int32_t* __restrict d = screenDiff.data();
-    int32_t* __restrict rd = screenRowDiff.data();
-    uint64_t* __restrict widths = bandWidths.data();
+    // (counting: into this thread's copy of the grids, summed by countScreen)
+    int32_t* __restrict d = screenDiff.data() + size_t(tid) * screenCells;
+    int32_t* __restrict rd = screenRowDiff.data() + size_t(tid) * 4 * rstride;
+    uint64_t* __restrict widths = bandWidths.data() + size_t(tid) * bands;
+    if (Count && !screenUsed[size_t(tid)]) {
+        std::fill(d, d + screenCells, 0);
+        std::fill(rd, rd + 4 * size_t(rstride), 0);
+        std::fill(widths, widths + bands, 0);
+        screenUsed[size_t(tid)] = 1;
+    }
     TileRect* __restrict dst = bandRects.data();
     for (size_t e = e0; e < e1; ++e) {
         const TileRect r = rects[e];
@@ -2025,6 +2037,24 @@ void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, Scratch& s, co
 // row of the grid sums to 0.
 void CpuBinner::Impl::countScreen(const FrameCtx& f)
 {
+    const uint32_t rows = f.grid.tilesY, rstride = rows + 1;
+    // The copies of the threads that copied chunks, summed into the first (thread 0's, zeroed here
+    // if thread 0 copied none).
+    int32_t* __restrict d = screenDiff.data();
+    int32_t* __restrict rd = screenRowDiff.data();
+    if (!screenUsed[0]) {
+        std::fill(d, d + screenCells, 0);
+        std::fill(rd, rd + 4 * size_t(rstride), 0);
+        std::fill(bandWidths.begin(), bandWidths.begin() + bandCount, 0);
+    }
+    for (uint32_t k = 1; k < screenCopies; ++k) {
+        if (!screenUsed[k]) continue;
+        const int32_t* __restrict dk = d + k * screenCells;
+        for (size_t i = 0; i < screenCells; ++i) d[i] += dk[i];
+        const int32_t* __restrict rdk = rd + size_t(k) * 4 * rstride;
+        for (size_t i = 0; i < 4 * size_t(rstride); ++i) rd[i] += rdk[i];
+        for (uint32_t b = 0; b < bandCount; ++b) bandWidths[b] += bandWidths[size_t(k) * bandCount + b];
+    }
 #if defined(TL_ROW_SWEEP_AVX512)
     if (rowSweepEnabled())
         countScreenAvx512(screenDiff.data(), screenStride, f.grid.tilesX, f.grid.tilesY, f.depth, lineCand.data(),
@@ -2033,8 +2063,6 @@ void CpuBinner::Impl::countScreen(const FrameCtx& f)
         countScreenAvx2(screenDiff.data(), screenStride, f.grid.tilesX, f.grid.tilesY, f.depth, lineCand.data(),
                         rowStats.data());
 #endif
-    const uint32_t rows = f.grid.tilesY, rstride = rows + 1;
-    const int32_t* rd = screenRowDiff.data();
     uint32_t lights = 0;
     for (uint32_t b = 0; b < bandCount; ++b) {
         const uint32_t r0 = b * bandRows, r1 = std::min(rows, r0 + bandRows);
@@ -2414,25 +2442,31 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     growTo(rowLights, rows);
     growTo(rowStats, rows);
     growTo(bandDirect, bandCount);
-    growTo(bandWidths, bandCount);
     const uint32_t bands = bandCount;
-    // One thread: the counts of every tile from one difference grid of the whole screen, its
-    // updates made as the rects are copied (once per rect, not per band it spans; no coarse
-    // pre-check, no per-band set-up), instead of countBand per band. Same lists: only who counts
-    // changes. (With several threads each band counts its own: bands are what they share out.)
+    // The counts of every tile from a difference grid of the whole screen, its updates made as
+    // the rects are copied (once per rect, not per band it spans; no coarse pre-check, no
+    // per-band set-up), instead of countBand per band. Same lists: only who counts changes. Each
+    // thread updates its own copy of the grid (and of the rows' and bands' sums), countScreen
+    // adds them up (integer sums: the same counts whichever thread copied which chunk).
     // (AVX-512 / AVX2: the grid's sums 16 / 8 tiles per step; its lanes' row sums must stay within int32.)
     const uint32_t n = f.grid.tilesX;
     const uint32_t lanes = rowSweepEnabled() ? 16 : avx2Enabled() ? 8 : 0;
-    const bool wholeScreen = threads == 1 && lanes && uint64_t(lights.size()) * ((n + lanes - 1) / lanes) < (1u << 31);
+    // With several threads only where the rects are many against the copies to add up (four
+    // updates a rect against one add a cell and copy: measured on the 2-core VM at 2 threads,
+    // 100k lights ~10 % faster, 2000 lights a few % slower, so those stay on countBand).
+    const size_t cells = size_t(rows + 1) * ((n + 1 + 15) & ~15u);
+    const bool wholeScreen = lanes && uint64_t(lights.size()) * ((n + lanes - 1) / lanes) < (1u << 31) &&
+                             (threads == 1 || size_t(threads - 1) * cells <= 4 * lights.size());
+    screenCopies = wholeScreen ? uint32_t(threads) : 1;
+    growTo(bandWidths, size_t(bandCount) * screenCopies);
     if (wholeScreen) {
         screenStride = (n + 1 + 15) & ~15u;
-        const size_t cells = size_t(rows + 1) * screenStride;
-        growTo(screenDiff, cells);
+        screenCells = cells;
+        growTo(screenDiff, screenCells * screenCopies);
         growTo(lineCand, size_t(rows) * n + 16);   // (countScreen's last 16-tile store of a row overruns it)
-        std::fill(screenDiff.begin(), screenDiff.begin() + cells, 0);
-        growTo(screenRowDiff, size_t(4) * (rows + 1));
-        std::fill(screenRowDiff.begin(), screenRowDiff.begin() + 4 * (rows + 1), 0);
-        std::fill(bandWidths.begin(), bandWidths.begin() + bands, 0);
+        growTo(screenRowDiff, size_t(4) * (rows + 1) * screenCopies);
+        growTo(screenUsed, screenCopies);
+        std::fill(screenUsed.begin(), screenUsed.begin() + screenCopies, uint8_t(0));
     }
     // Four phases, each a set of tasks; the thread that finishes a phase's last task runs the
     // step between it and the next phase, then opens the next one (Phases::run).
@@ -2448,8 +2482,8 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
-            if (wholeScreen) copyChunk<true>(c, split.begin(c), chunkEnd[c], sc, f);
-            else copyChunk<false>(c, split.begin(c), chunkEnd[c], sc, f);
+            if (wholeScreen) copyChunk<true>(c, split.begin(c), chunkEnd[c], tid, sc, f);
+            else copyChunk<false>(c, split.begin(c), chunkEnd[c], tid, sc, f);
         }, [] {});
         // 2: per band, the counts (dearest bands first: with a handful of bands per thread, the
         //    order decides how evenly the threads finish) | each band's start, the fill's units
