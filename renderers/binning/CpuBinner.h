@@ -51,9 +51,10 @@
 //           direct band is filled in pieces of rows by several threads
 //           (TILELAB_CPU_SPLIT_BANDS=0: whole bands). Appends go in branch-free steps of 4
 //           tiles (tiles past a span's end store to a sink; cursor rows have slack). On one
-//           thread (AVX-512, or AVX2 at 8 tiles per step) the per-tile
-//           counts come instead from one difference grid of the whole screen, four updates per
-//           rect as it is copied into its bands, then vector prefix sums (no per-band pass);
+//           thread, or on several with many lights (AVX-512, or AVX2 at 8 tiles per step), the
+//           per-tile counts come instead from a difference grid of the whole screen (a copy per
+//           thread, summed), four updates per rect as it is copied into its bands, then vector
+//           prefix sums (no per-band pass);
 //           a direct band counted per tile gets its offsets by an AVX-512 exclusive scan of the
 //           counts (any thread count). Same lists either way
 //           (TILELAB_CPU_AVX512=0, TILELAB_CPU_AVX2=0 / setVectorRowSweep(false) turn the
