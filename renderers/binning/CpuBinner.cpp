@@ -1408,9 +1408,9 @@ struct CpuBinner::Impl {
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
-    // binFastRects (one thread, or several with many rects): the whole screen's 2D difference grid ((rows + 1) x screenStride,
-    // four updates per rect) and the rects per row (four interleaved difference arrays of rows + 1),
-    // written by the copy phase, read by countScreen
+    // binFastRects (one thread, or several with many rects): the whole screen's 2D difference
+    // grid ((rows + 1) x screenStride, four updates per rect) and the rects per row (four
+    // interleaved difference arrays of rows + 1), written by the copy phase, read by countScreen
     // (one copy of each per thread, and of bandWidths: screenCopies; a copy is zeroed by its thread
     // when it first copies a chunk of the frame, screenUsed)
     std::vector<int32_t> screenDiff, screenRowDiff;
@@ -2000,14 +2000,19 @@ void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, int tid, Scrat
     const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
     uint32_t* cur = chunkCursors(s, c, bands);
     // (counting: into this thread's copy of the grids, summed by countScreen)
-    int32_t* __restrict d = screenDiff.data() + size_t(tid) * screenCells;
-    int32_t* __restrict rd = screenRowDiff.data() + size_t(tid) * 4 * rstride;
-    uint64_t* __restrict widths = bandWidths.data() + size_t(tid) * bands;
-    if (Count && !screenUsed[size_t(tid)]) {
-        std::fill(d, d + screenCells, 0);
-        std::fill(rd, rd + 4 * size_t(rstride), 0);
-        std::fill(widths, widths + bands, 0);
-        screenUsed[size_t(tid)] = 1;
+    int32_t* __restrict d = nullptr;
+    int32_t* __restrict rd = nullptr;
+    uint64_t* __restrict widths = nullptr;
+    if constexpr (Count) {
+        d = screenDiff.data() + size_t(tid) * screenCells;
+        rd = screenRowDiff.data() + size_t(tid) * 4 * rstride;
+        widths = bandWidths.data() + size_t(tid) * bands;
+        if (!screenUsed[size_t(tid)]) {
+            std::fill(d, d + screenCells, 0);
+            std::fill(rd, rd + 4 * size_t(rstride), 0);
+            std::fill(widths, widths + bands, 0);
+            screenUsed[size_t(tid)] = 1;
+        }
     }
     TileRect* __restrict dst = bandRects.data();
     for (size_t e = e0; e < e1; ++e) {
