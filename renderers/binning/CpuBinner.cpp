@@ -453,7 +453,8 @@ inline void appendSpan(uint32_t* __restrict idx, uint32_t* __restrict cur, uint3
 
 // The vector row sweep (x86-64 with AVX-512F, or AVX2 at 8 lights per step, chosen at run time):
 // a row's lists tile by tile instead of light by light. For each tile, the row's lights (ascending
-// id) are tested 16 per step against the tile and the ids of those covering it are compressed, in order, and stored
+// id) are tested 16 (8) per step against the tile and the ids of those covering it are
+// compressed, in order, and stored
 // with a mask straight into the tile's list: sequential writes, no branch per light, no list
 // cursors (appendSpan's overlapping cursor loads and stores stall store forwarding), and a tile
 // stops at `depth` ids, which are then the first `depth` in id order: Drop's first come, first
@@ -2459,13 +2460,14 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     // With several threads only where the rects are many against the copies to add up (four
     // updates a rect against one add a cell and copy: measured on the 2-core VM at 2 threads,
     // 100k lights ~10 % faster, 2000 lights a few % slower, so those stay on countBand).
-    const size_t cells = size_t(rows + 1) * ((n + 1 + 15) & ~15u);
+    const uint32_t stride = (n + 1 + 15) & ~15u;
+    const size_t cells = size_t(rows + 1) * stride;
     const bool wholeScreen = lanes && uint64_t(lights.size()) * ((n + lanes - 1) / lanes) < (1u << 31) &&
                              (threads == 1 || size_t(threads - 1) * cells <= 4 * lights.size());
     screenCopies = wholeScreen ? uint32_t(threads) : 1;
     growTo(bandWidths, size_t(bandCount) * screenCopies);
     if (wholeScreen) {
-        screenStride = (n + 1 + 15) & ~15u;
+        screenStride = stride;
         screenCells = cells;
         growTo(screenDiff, screenCells * screenCopies);
         growTo(lineCand, size_t(rows) * n + 16);   // (countScreen's last 16-tile store of a row overruns it)
