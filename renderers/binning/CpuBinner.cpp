@@ -210,6 +210,7 @@ struct FrameCtx {
     uint32_t depth = 1;
     std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
     const glm::vec2* lineKq = nullptr;     // tl_screenLineSlope of row boundary j (y = min(jS, H))
+    float tileInv = 0.0f;                  // 1 / tile size where that is a power of two, else 0
     detail::SphereFrame sf;                // Sphere method: planes, view, proj terms (SphereSoa.h)
 };
 
@@ -307,7 +308,24 @@ inline glm::vec2 spanOnLine(const LightRec& l, uint32_t line, const FrameCtx& f,
     return v;
 }
 
-inline RowSpan rowSpan(const LightRec& l, uint32_t ty, const FrameCtx& f, LineSpanCache* cache = nullptr)
+// tl_pixelSpanToTiles(x0, x1, tile size, tilesX), without its floor / ceil calls and divisions for
+// the spans rowSpan makes (inside the clipped rect: 0 <= x0, x1 <= width): there floor is
+// truncation, ceil(q) - 1 is trunc(q) - (trunc(q) == q), and dividing by a power-of-two tile size
+// is multiplying by its reciprocal (the same correctly rounded quotient). Other inputs: the call.
+inline glm::ivec2 pixelSpanToTiles(float x0, float x1, const FrameCtx& f)
+{
+    const TileGrid& g = f.grid;
+    if (!(x0 >= 0.0f && x0 <= x1 && x1 <= float(g.width))) return gpu::tl_pixelSpanToTiles(x0, x1, g.tileSize, g.tilesX);
+    const float q0 = f.tileInv > 0.0f ? x0 * f.tileInv : x0 / float(g.tileSize);
+    const float q1 = f.tileInv > 0.0f ? x1 * f.tileInv : x1 / float(g.tileSize);
+    const int lo = int(q0), t1 = int(q1);
+    const int hi = t1 - int(float(t1) == q1), last = int(g.tilesX) - 1;
+    if (hi < 0 || lo > last || lo > hi) return glm::ivec2(1, 0);
+    return glm::ivec2(lo, std::min(hi, last));
+}
+
+// (lineSpan(line): the light's span on boundary line `line`, spanOnLine's value however it is found)
+template <class LineSpan> inline RowSpan rowSpanWith(const LightRec& l, uint32_t ty, const FrameCtx& f, LineSpan&& lineSpan)
 {
     if (!f.refine || l.ty1 - l.ty0 < 2 || l.tx1 - l.tx0 < 2) return {l.rect.x, l.rect.z, l.tx0, l.tx1};
     glm::vec2 s(l.rect.x, l.rect.z);
@@ -318,15 +336,20 @@ inline RowSpan rowSpan(const LightRec& l, uint32_t ty, const FrameCtx& f, LineSp
         const uint32_t lineLo = l.ext.y < y0 ? ty : ty + 1, lineHi = l.ext.w < y0 ? ty : ty + 1;
         const bool loInside = l.ext.y >= y0 && l.ext.y <= y1, hiInside = l.ext.w >= y0 && l.ext.w <= y1;
         glm::vec2 a(0.0f), b(0.0f);
-        if (!loInside) a = spanOnLine(l, lineLo, f, cache);
-        if (!hiInside) b = (!loInside && lineHi == lineLo) ? a : spanOnLine(l, lineHi, f, cache);
+        if (!loInside) a = lineSpan(lineLo);
+        if (!hiInside) b = (!loInside && lineHi == lineLo) ? a : lineSpan(lineHi);
         glm::vec2 rs(loInside ? l.ext.x : a.x, hiInside ? l.ext.z : b.y);
         rs.x = std::max(rs.x, s.x);
         rs.y = std::min(rs.y, s.y);
         if (rs.x <= rs.y) s = rs;
     }
-    const glm::ivec2 t = gpu::tl_pixelSpanToTiles(s.x, s.y, f.grid.tileSize, f.grid.tilesX);
+    const glm::ivec2 t = pixelSpanToTiles(s.x, s.y, f);
     return {s.x, s.y, std::max(t.x, int(l.tx0)), std::min(t.y, int(l.tx1))};
+}
+
+inline RowSpan rowSpan(const LightRec& l, uint32_t ty, const FrameCtx& f, LineSpanCache* cache = nullptr)
+{
+    return rowSpanWith(l, ty, f, [&](uint32_t line) { return spanOnLine(l, line, f, cache); });
 }
 
 inline float tileImportance(const LightRec& l, const RowSpan& s, uint32_t tx, uint32_t ty, const TileGrid& g)
@@ -374,15 +397,19 @@ struct Scratch {
     std::vector<Candidate> cand;
     // Drop on plain rects (binFastRects): countBand's 2D difference grid; fillBandSaturated: per
     // band row, next non-full tile; rows with a non-full tile; full tiles. cur: list cursors of a
-    // row (sweepBand, fillRowDrop).
+    // row (sweepBand).
     std::vector<int32_t> bandDiff, coarseDiff;   // coarseDiff: countBand's per-segment check
     std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band difference arrays
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
-    // nothing): a band's rects (sweepBand, fillBandSaturated, fillBandDirect) or a row's spans
-    // (fillRowDrop); seg*: the lights one segment gathered from it (segY*: a direct band's);
+    // nothing): a band's rects (sweepBand, fillBandSaturated, fillBandDirect); seg*: the lights one segment gathered from it (segY*: a direct band's);
     // dir*: of those, a direct band's lights covering one of its rows.
     std::vector<uint32_t> swId, segId, dirId;
+    // binFastRects with refineRows: the chunk's refined lights' records, and per (light, boundary
+    // line) pair the inputs of tl_sphereSpanOnLine (SoA, 4-lane padded) and its span
+    std::vector<LightRec> refRecs;
+    std::vector<float> lnCx, lnCy, lnCz, lnR, lnK, lnQ;
+    std::vector<glm::vec2> lnSpan;
     std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1, dirX0, dirX1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
@@ -571,21 +598,6 @@ inline void padSweep(uint32_t* id, int32_t* x0, int32_t* x1, uint32_t m)
         x0[e] = INT32_MAX;
         x1[e] = -1;
     }
-}
-// A row's spans (empty ones skipped) as the sweep input; returns how many.
-inline uint32_t rowSweepInput(Scratch& s, const RowEntry* es, uint32_t ne)
-{
-    reserveSweep(s, ne);
-    uint32_t m = 0;
-    for (uint32_t e = 0; e < ne; ++e) {
-        if (es[e].tx0 > es[e].tx1) continue;
-        s.swId[m] = es[e].id;
-        s.swX0[m] = es[e].tx0;
-        s.swX1[m] = es[e].tx1;
-        ++m;
-    }
-    padSweep(s.swId.data(), s.swX0.data(), s.swX1.data(), m);
-    return m;
 }
 #if defined(TL_ROW_SWEEP_AVX512)
 static_assert(sizeof(TileRect) == 12 && offsetof(TileRect, tx0) == 4 && offsetof(TileRect, tx1) == 8);
@@ -791,7 +803,7 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
     return open;
 }
 
-// Tiles 0..n-1 of row y from the sweep input's m lights (RowTest: a band's, else the row's), by
+// Tiles 0..n-1 of row y from the sweep input's m lights (RowTest: a band's, else one row's), by
 // `plan`.
 template <bool RowTest>
 __attribute__((target("avx512f,popcnt"))) void
@@ -1042,22 +1054,20 @@ __attribute__((target("avx2,popcnt"))) void sweepBandDirectAvx2(Scratch& s, uint
 }
 #endif
 
-// Row y's lists (tiles 0..n-1 at offset / count) from the sweep input's first m lights
-// (planRowSweep chose a sweep; bandInput: the input is a band's rects, so rows are tested too).
-inline void sweepRowLists(Scratch& s, bool bandInput, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan,
+// Row y's lists (tiles 0..n-1 at offset / count) from the sweep input's first m lights, a band's
+// rects (planRowSweep chose a sweep; the rects' rows are tested too).
+inline void sweepRowLists(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_t depth, RowPlan plan,
                           const uint32_t* cand, const uint32_t* offset, uint32_t* count, uint32_t* idx)
 {
 #if defined(TL_ROW_SWEEP_AVX512)
     if (!rowSweepEnabled()) {   // (planRowSweep chose it: AVX2)
-        if (bandInput) sweepRowAvx2<true>(s, m, y, n, depth, plan, cand, offset, count, idx);
-        else sweepRowAvx2<false>(s, m, y, n, depth, plan, cand, offset, count, idx);
+        sweepRowAvx2<true>(s, m, y, n, depth, plan, cand, offset, count, idx);
         return;
     }
     (void)cand;
-    if (bandInput) sweepRowAvx512<true>(s, m, y, n, depth, plan, offset, count, idx);
-    else sweepRowAvx512<false>(s, m, y, n, depth, plan, offset, count, idx);
+    sweepRowAvx512<true>(s, m, y, n, depth, plan, offset, count, idx);
 #else
-    (void)s, (void)bandInput, (void)m, (void)y, (void)n, (void)depth, (void)plan, (void)cand, (void)offset, (void)count, (void)idx;
+    (void)s, (void)m, (void)y, (void)n, (void)depth, (void)plan, (void)cand, (void)offset, (void)count, (void)idx;
     assert(false && "planRowSweep never chooses the sweep without it");
 #endif
 }
@@ -1382,6 +1392,11 @@ struct CpuBinner::Impl {
     std::vector<RowEntry> rowSpans;          // Drop, Unbounded: id + tile span of each row-list entry
     std::vector<uint32_t> chunkEnd, chunkVisible;
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
+    // fast Drop with refineRows: chunk c's rects with every refined light cut into its rows (one
+    // rect a row, its span in that row), in ascending id; else chunk c's part of `rects`
+    std::vector<std::vector<TileRect>> chunkRows;
+    std::vector<const TileRect*> chunkRectPtr;   // per chunk: its rects for the band copy ...
+    std::vector<uint32_t> chunkRectCount;        // ... and how many
     uint32_t bandRows = 1, bandCount = 1;
     std::vector<uint32_t> bandStart;         // per band: where its rects start in bandRects
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
@@ -1405,10 +1420,10 @@ struct CpuBinner::Impl {
         std::stable_sort(bandOrder.begin(), bandOrder.end(), [&](uint32_t a, uint32_t b) { return cost(a) > cost(b); });
     }
     // Compact Drop lists, per "line" (a band of the plain-rects path, a row of the row path):
-    std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countRow
+    std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countScreen
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
     std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
-    std::vector<RowStats> rowStats;          // per tile row (countBand, countRow)
+    std::vector<RowStats> rowStats;          // per tile row (countBand, countScreen)
     // binFastRects (one thread, or several with many rects): the whole screen's 2D difference
     // grid ((rows + 1) x screenStride, four updates per rect) and the rects per row (four
     // interleaved difference arrays of rows + 1), written by the copy phase, read by countScreen
@@ -1452,8 +1467,8 @@ struct CpuBinner::Impl {
         if (options.overflow != OverflowPolicy::Unbounded && !compactDrop()) out.indices.resize(size_t(tiles) * f.depth);
     }
 
-    // The fast Drop paths (binFastRects, and the row path's countRow / fillRowDrop): compact
-    // lists, tile after tile.
+    // The fast Drop path (binFastRects, plain rects or refined rows): compact lists, tile after
+    // tile.
     bool compactDrop() const
     {
         return options.variant == CpuTilerVariant::Fast && options.overflow == OverflowPolicy::Drop;
@@ -1485,7 +1500,7 @@ struct CpuBinner::Impl {
     uint32_t screenStride = 0;   // screenDiff's row stride: tilesX + 1 rounded up to 16
     size_t screenCells = 0;      // one copy of screenDiff: (tilesY + 1) * screenStride
     uint32_t screenCopies = 1;   // copies of screenDiff / screenRowDiff / bandWidths (the threads')
-    template <bool Count> void copyChunk(uint32_t c, size_t e0, size_t e1, int tid, Scratch& s, const FrameCtx& f);
+    template <bool Count> void copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx& f);
     void countScreen(const FrameCtx& f);
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -1493,8 +1508,6 @@ struct CpuBinner::Impl {
     void fillBandDirect(uint32_t band, uint32_t y0, uint32_t y1, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandDirectAppend(uint32_t band, uint32_t y0, uint32_t y1, Scratch& s, const FrameCtx& f, TileLists& out);
     void processRow(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
-    void countRow(uint32_t row, Scratch& s, const FrameCtx& f);
-    void fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out);
 };
 
@@ -1596,7 +1609,7 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
     growTo(s.diff, n + 1);
     std::fill(s.diff.begin(), s.diff.begin() + n + 1, 0);
     switch (options.overflow) {
-    case OverflowPolicy::Drop:   // countRow / fillRowDrop
+    case OverflowPolicy::Drop:   // (binFastRects)
         break;
     case OverflowPolicy::Unbounded: {
         for (uint32_t e = e0; e < e1; ++e) {
@@ -1685,71 +1698,6 @@ void CpuBinner::Impl::compactHeaders(uint32_t line, size_t firstTile, uint32_t t
         const uint32_t kept = std::min(cand[t], depth);
         dropped[t] = cand[t] - kept;
         off += kept;
-    }
-}
-
-// Drop, pass 1 of a row (refineRows: the spans A2 stored): candidates per tile on a difference
-// array, the row's kept total (its extent in the compact lists) and whether a tile saturates.
-void CpuBinner::Impl::countRow(uint32_t row, Scratch& s, const FrameCtx& f)
-{
-    const uint32_t n = f.grid.tilesX, depth = f.depth;
-    const uint32_t e0 = rowStart[row], e1 = rowStart[row + 1];
-    growTo(s.diff, n + 1);
-    int32_t* diff = s.diff.data();
-    std::fill(diff, diff + n + 1, 0);
-    const RowEntry* rl = rowSpans.data();
-    for (uint32_t e = e0; e < e1; ++e) {
-        if (rl[e].tx0 > rl[e].tx1) continue;
-        ++diff[rl[e].tx0];
-        --diff[rl[e].tx1 + 1];
-    }
-    uint32_t* cand = lineCand.data() + size_t(row) * n;
-    uint32_t maxCand = 0;
-    uint64_t kept = 0, ids = 0;
-    int32_t run = 0;
-    for (uint32_t x = 0; x < n; ++x) {
-        run += diff[x];
-        cand[x] = uint32_t(run);
-        maxCand = std::max(maxCand, cand[x]);
-        kept += std::min(cand[x], depth);
-        ids += cand[x];
-    }
-    lineKept[row] = kept;
-    rowStats[row] = {ids, kept, maxCand > depth};
-}
-
-// Drop, pass 2 of a row: compact offsets from the row's start, counts and dropped counts from
-// the candidates, then the ids in ascending order: straight into the lists when no tile
-// saturates (appendSpan), else the light-major walk that skips full tiles (dropIntoRow).
-void CpuBinner::Impl::fillRowDrop(uint32_t row, Scratch& s, const FrameCtx& f, TileLists& out)
-{
-    const uint32_t n = f.grid.tilesX, base = row * n, depth = f.depth;
-    const uint32_t e0 = rowStart[row], e1 = rowStart[row + 1];
-    compactHeaders(row, base, n, depth, out);
-    const uint32_t* offset = out.offset.data() + base;
-    uint32_t* count = out.count.data() + base;
-    const RowEntry* rl = rowSpans.data();
-    uint32_t* idx = out.indices.data();
-    if (const RowPlan plan = planRowSweep(n, e1 - e0, e1 - e0, lineCand.data() + base, depth, rowStats[row]); plan.segment) {
-        const uint32_t m = rowSweepInput(s, rl + e0, e1 - e0);
-        sweepRowLists(s, false, m, int32_t(row), n, depth, plan, lineCand.data() + base, offset, count, idx);
-        return;
-    }
-    if (!rowStats[row].saturates) {
-        growTo(s.cur, n);
-        uint32_t* cur = s.cur.data();
-        std::copy(offset, offset + n, cur);
-        for (uint32_t e = e0; e < e1; ++e) appendSpan(idx, cur, rl[e].id, rl[e].tx0, rl[e].tx1);
-        for (uint32_t x = 0; x < n; ++x) count[x] = cur[x] - offset[x];
-        return;
-    }
-    std::fill(count, count + n, 0u);
-    growTo(s.next, n + 1);
-    for (uint32_t x = 0; x <= n; ++x) s.next[x] = x;
-    for (uint32_t e = e0; e < e1; ++e) {
-        const RowEntry r = rl[e];
-        if (r.tx0 > r.tx1) continue;
-        dropIntoRow(r.id, uint32_t(r.tx0), uint32_t(r.tx1), depth, s.next.data(), count, idx, offset, [] {});
     }
 }
 
@@ -1853,6 +1801,92 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     }
     chunkEnd[chunk] = uint32_t(slot);
     chunkVisible[chunk] = visible;
+    const TileRect* out = dst + i0;
+    size_t nOut = slot - i0;
+    if (f.refine) {
+        // Row refinement: a light of 3+ x 3+ tiles (rowSpan refines only those) becomes one rect
+        // per row it reaches, that row's span; the others stay whole. The spans are rowSpan's,
+        // from the thesis loop's own record of the light, with the spans on the rows' boundary
+        // lines (tl_sphereSpanOnLine) computed 4 (light, line) pairs at a time beforehand
+        // (lineSpanVec4: the same values), so both variants list the same tiles.
+        auto refined = [](const TileRect& r) { return r.ty1 - r.ty0 >= 2 && r.tx1 - r.tx0 >= 2; };
+        size_t need = 0, nRef = 0, nLines = 0;
+        for (size_t e = i0; e < slot; ++e) {
+            const size_t h = size_t(dst[e].ty1 - dst[e].ty0 + 1);
+            const bool ref = refined(dst[e]);
+            need += ref ? h : 1;
+            nRef += ref;
+            nLines += ref ? h + 1 : 0;
+        }
+        growTo(s.refRecs, nRef);
+        const size_t padded = (nLines + 3) & ~size_t(3);
+        for (std::vector<float>* v : {&s.lnCx, &s.lnCy, &s.lnCz, &s.lnR, &s.lnK, &s.lnQ}) growTo(*v, padded);
+        growTo(s.lnSpan, padded);
+        size_t j = 0, p = 0;
+        for (size_t e = i0; e < slot; ++e) {
+            const TileRect r = dst[e];
+            if (!refined(r)) continue;
+            // (computeRec's record, without what rowSpan does not read: the tiles are r's, no weight)
+            LightRec& l = s.refRecs[j++];
+            glm::vec3 c;
+            glm::vec4 rect;
+            const detail::SphereStatus st = detail::sphereScalar(f.sf, lights[r.id], c, rect);
+            l.rect = sphereRectFinish(st, c, lights[r.id].w, rect, f);
+            l.center = c;
+            l.radius = lights[r.id].w;
+            l.id = r.id;
+            l.tx0 = r.tx0, l.ty0 = r.ty0, l.tx1 = r.tx1, l.ty1 = r.ty1;
+            l.ext = gpu::tl_sphereExtremesX(c, l.radius, f.view.proj, f.view.viewport);
+            assert(st != detail::SphereCulled &&
+                   gpu::tl_pixelRectToTiles(l.rect, g.tileSize, g.tilesX, g.tilesY) == glm::ivec4(r.tx0, r.ty0, r.tx1, r.ty1));
+            for (int line = r.ty0; line <= r.ty1 + 1; ++line, ++p) {
+                s.lnCx[p] = l.center.x, s.lnCy[p] = l.center.y, s.lnCz[p] = l.center.z, s.lnR[p] = l.radius;
+                s.lnK[p] = f.lineKq[line].x, s.lnQ[p] = f.lineKq[line].y;
+            }
+        }
+        for (; p < padded; ++p)   // (padding lanes: a line no sphere reaches)
+            s.lnCx[p] = s.lnCy[p] = 0.0f, s.lnCz[p] = -1.0f, s.lnR[p] = 0.0f, s.lnK[p] = 0.0f, s.lnQ[p] = 1.0f;
+        size_t q = 0;
+#if defined(__SSE2__)
+        for (; q + 4 <= padded; q += 4) {
+            auto ld = [q](const std::vector<float>& v) {
+                detail::V4 x;
+                std::memcpy(&x, v.data() + q, sizeof x);
+                return x;
+            };
+            detail::V4 x0, x1;
+            detail::lineSpanVec4(ld(s.lnCx), ld(s.lnCy), ld(s.lnCz), ld(s.lnR), ld(s.lnK), ld(s.lnQ), f.view.nearZ,
+                                 f.view.proj[0][0], f.view.proj[2][0], f.view.viewport.x, x0, x1);
+            for (int k = 0; k < 4; ++k) s.lnSpan[q + k] = glm::vec2(x0[k], x1[k]);
+        }
+#endif
+        for (; q < nLines; ++q)
+            s.lnSpan[q] = gpu::tl_sphereSpanOnLine(glm::vec3(s.lnCx[q], s.lnCy[q], s.lnCz[q]), s.lnR[q],
+                                                   glm::vec2(s.lnK[q], s.lnQ[q]), f.view.nearZ, f.view.proj, f.view.viewport);
+        std::vector<TileRect>& rows = chunkRows[chunk];
+        growTo(rows, need);
+        size_t k = 0;
+        j = 0, p = 0;
+        for (size_t e = i0; e < slot; ++e) {
+            const TileRect r = dst[e];
+            if (!refined(r)) {
+                rows[k++] = r;
+                continue;
+            }
+            const LightRec& l = s.refRecs[j++];
+            const glm::vec2* spans = s.lnSpan.data() + p;   // (lines ty0 .. ty1 + 1)
+            p += size_t(r.ty1 - r.ty0 + 2);
+            const uint32_t line0 = uint32_t(r.ty0);
+            for (int ty = r.ty0; ty <= r.ty1; ++ty) {
+                const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, [spans, line0](uint32_t line) { return spans[line - line0]; });
+                if (sp.tx0 <= sp.tx1) rows[k++] = {r.id, int16_t(sp.tx0), int16_t(ty), int16_t(sp.tx1), int16_t(ty)};
+            }
+        }
+        out = rows.data();
+        nOut = k;
+    }
+    chunkRectPtr[chunk] = out;
+    chunkRectCount[chunk] = uint32_t(nOut);
     // Rects of this chunk per band (still in L1/L2): +1 at a rect's first band and -1 past its
     // last on a difference array (two updates per light, no loop over its bands), in four
     // interleaved copies (consecutive lights mostly hit the same bands, and one array would
@@ -1861,10 +1895,10 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     std::vector<uint32_t>& hist = s.bandHist;
     growTo(hist, size_t(4) * stride);
     std::fill(hist.begin(), hist.begin() + 4 * stride, 0u);
-    for (size_t e = i0; e < slot; ++e) {
+    for (size_t e = 0; e < nOut; ++e) {
         uint32_t* h = hist.data() + (e & 3) * stride;
-        ++h[uint32_t(dst[e].ty0) >> BAND_SHIFT];
-        --h[(uint32_t(dst[e].ty1) >> BAND_SHIFT) + 1];
+        ++h[uint32_t(out[e].ty0) >> BAND_SHIFT];
+        --h[(uint32_t(out[e].ty1) >> BAND_SHIFT) + 1];
     }
     uint32_t run = 0;
     for (uint32_t b = 0; b < bands; ++b)
@@ -1996,7 +2030,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
 // countScreen next): also its four corners added to the whole screen's difference grid, its rows
 // to the per-row one and its width to each band's.
 template <bool Count>
-void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, int tid, Scratch& s, const FrameCtx& f)
+void CpuBinner::Impl::copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx& f)
 {
     const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
     uint32_t* cur = chunkCursors(s, c, bands);
@@ -2016,8 +2050,9 @@ void CpuBinner::Impl::copyChunk(uint32_t c, size_t e0, size_t e1, int tid, Scrat
         }
     }
     TileRect* __restrict dst = bandRects.data();
-    for (size_t e = e0; e < e1; ++e) {
-        const TileRect r = rects[e];
+    const TileRect* __restrict src = chunkRectPtr[c];
+    for (size_t e = 0, e1 = chunkRectCount[c]; e < e1; ++e) {
+        const TileRect r = src[e];
         const uint32_t x0 = uint32_t(r.tx0), x1 = uint32_t(r.tx1) + 1, y0 = uint32_t(r.ty0), y1 = uint32_t(r.ty1) + 1;
         if constexpr (Count) {
             d[size_t(y0) * stride + x0] += 1;
@@ -2152,7 +2187,7 @@ void CpuBinner::Impl::sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, Ti
         if (plan.segment) {
             if (!input) bandSweepInput(s, br, ne);
             input = true;
-            sweepRowLists(s, true, ne, y, n, f.depth, plan, lineCand.data() + size_t(r0 + yy) * n, offset, count, idx);
+            sweepRowLists(s, ne, y, n, f.depth, plan, lineCand.data() + size_t(r0 + yy) * n, offset, count, idx);
             continue;
         }
         std::copy(offset, offset + n, cur);
@@ -2356,7 +2391,7 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
         if (plan.segment) {
             if (!input) bandSweepInput(s, br, ne);
             input = true;
-            sweepRowLists(s, true, ne, int32_t(r0 + y), n, depth, plan, lineCand.data() + size_t(r0 + y) * n, offset + y * n,
+            sweepRowLists(s, ne, int32_t(r0 + y), n, depth, plan, lineCand.data() + size_t(r0 + y) * n, offset + y * n,
                           count + y * n, indices);
             rowNext[y] = y + 1;
             continue;
@@ -2441,6 +2476,9 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
     bandRows = BAND_ROWS;
     bandCount = (rows + bandRows - 1) / bandRows;
     growTo(rects, lights.size());
+    growTo(chunkRectPtr, chunks);
+    growTo(chunkRectCount, chunks);
+    if (f.refine && chunkRows.size() < chunks) chunkRows.resize(chunks);
     growTo(rowCount, size_t(chunks) * bandCount);
     growTo(rowCursor, size_t(chunks) * bandCount);
     growTo(bandStart, bandCount + 1);
@@ -2489,8 +2527,8 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         });
         // 1: the chunks' rects copied into the band lists
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
-            if (wholeScreen) copyChunk<true>(c, split.begin(c), chunkEnd[c], tid, sc, f);
-            else copyChunk<false>(c, split.begin(c), chunkEnd[c], tid, sc, f);
+            if (wholeScreen) copyChunk<true>(c, tid, sc, f);
+            else copyChunk<false>(c, tid, sc, f);
         }, [] {});
         // 2: per band, the counts (dearest bands first: with a handful of bands per thread, the
         //    order decides how evenly the threads finish) | each band's start, the fill's units
@@ -2516,7 +2554,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
 
 void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
-    if (options.overflow == OverflowPolicy::Drop && !f.refine) return binFastRects(lights, f, out);
+    if (options.overflow == OverflowPolicy::Drop) return binFastRects(lights, f, out);
     const FastSplit split = startFast(lights.size());
     const int threads = split.threads;
     const uint32_t chunks = split.chunks;
@@ -2527,11 +2565,6 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     growTo(rowCount, size_t(chunks) * rows);
     growTo(rowCursor, size_t(chunks) * rows);
     growTo(rowStart, rows + 1);
-    const bool drop = options.overflow == OverflowPolicy::Drop;
-    if (drop) {
-        prepareLines(rows, tiles);
-        growTo(rowStats, rows);
-    }
     // The phases of binFastRects (tasks claimed by whichever threads are there), by rows.
     auto region = [&](int tid) {
         Scratch& sc = scratch[tid];
@@ -2558,7 +2591,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
             else growTo(rowList, pos);
         });
         // 1 (A2): row lists, per chunk; chunk order + ascending slots = ascending light id within
-        // each row. Drop / Unbounded: each light's span per row is computed here, while its
+        // each row. Unbounded: each light's span per row is computed here, while its
         // record is hot, and stored with its id (the row passes then read only their entries).
         phases.run(1, [&] { return chunks; }, [&](uint32_t c) {
             uint32_t* cursor = chunkCursors(sc, c, rows);
@@ -2577,15 +2610,10 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
                     for (int ty = recs[s].ty0; ty <= recs[s].ty1; ++ty) rowList[cursor[ty]++] = uint32_t(s);
             }
         }, [] {});
-        // 2 (B): per row (a row owns its tiles): Drop: the counts | offsets (compact lists);
-        //    Importance: the lists; Unbounded: the counts | offsets
-        phases.run(2, [&] { return rows; }, [&](uint32_t row) {
-            if (drop) countRow(row, sc, f);
-            else processRow(row, sc, f, out);
-        }, [&] {
-            if (drop) {
-                packLines(rows, out);
-            } else if (unbounded) {
+        // 2 (B): per row (a row owns its tiles): Importance: the lists; Unbounded: the counts |
+        //    offsets
+        phases.run(2, [&] { return rows; }, [&](uint32_t row) { processRow(row, sc, f, out); }, [&] {
+            if (unbounded) {
                 uint32_t sum = 0;
                 for (uint32_t t = 0; t < tiles; ++t) {
                     out.offset[t] = sum;
@@ -2594,11 +2622,9 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
                 out.indices.resize(sum);
             }
         });
-        // 3: per row, the ids (Drop, Unbounded)
-        phases.run(3, [&] { return drop || unbounded ? rows : 0u; }, [&](uint32_t row) {
-            if (drop) fillRowDrop(row, sc, f, out);
-            else fillRowUnbounded(row, sc, f, out);
-        }, [] {});
+        // 3: per row, the ids (Unbounded)
+        phases.run(3, [&] { return unbounded ? rows : 0u; }, [&](uint32_t row) { fillRowUnbounded(row, sc, f, out); },
+                   [] {});
         if (tid == 0) phases.waitOpen(4);   // (the caller returns with every list written)
     };
     if (threads > 1) pool->runOpen(region);
@@ -2644,6 +2670,7 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     for (uint32_t j = 0; j <= grid.tilesY; ++j)
         mImpl->lineKq[j] = gpu::tl_screenLineSlope(p, f.view.viewport, float(std::min(j * grid.tileSize, grid.height)));
     f.lineKq = mImpl->lineKq.data();
+    if ((grid.tileSize & (grid.tileSize - 1)) == 0) f.tileInv = 1.0f / float(grid.tileSize);
     f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);
     mImpl->prepareOut(f, out);
     mImpl->choiceMade = false;

@@ -22,7 +22,8 @@
 //           variant runs it 4 lights per SSE op, or 8 per AVX2 / 16 per AVX-512 step with the
 //           rects emitted by compressed stores (AVX2: a permute from a 256-entry table)), else
 //           the exact near-clipped projection.
-//   Fast, Drop, plain rects (refineRows off or a corner method): four phases of tasks that
+//   Fast, Drop (plain rects, or with refineRows each refined light cut into one rect per row,
+//           that row's span -- see below): four phases of tasks that
 //           whoever is there claims -- the caller alone until a worker wakes (a sleeping worker
 //           takes tens of microseconds to, as long as a whole frame's binning at a few thousand
 //           lights: the caller never waits for one to arrive). Lights in chunks, 1-4 per thread
@@ -59,21 +60,21 @@
 //           counts (any thread count). Same lists either way
 //           (TILELAB_CPU_AVX512=0, TILELAB_CPU_AVX2=0 / setVectorRowSweep(false) turn the
 //           vector paths off).
-//   Fast, otherwise (refineRows, Importance, Unbounded):
+//   Fast, Drop with refineRows: the bounds pass cuts every light that rowSpan refines (3+ x 3+
+//           tiles) into one rect per row it reaches (the row's span from the thesis loop's own
+//           record of the light); its spans on the rows' boundary lines (tl_sphereSpanOnLine)
+//           are computed first, 4 (light, line) pairs per SSE step (lineSpanVec4, the same
+//           values bit for bit). The rest of the pipeline above runs on those rects unchanged.
+//   Fast, otherwise (Importance, Unbounded):
 //           the same phases of claimed tasks as above (the caller never waits for a worker):
 //             A  lights in chunks (1-4 per thread): cull + bounds, records stored compacted,
 //                per-chunk count of lights per tile row            | prefix sums
 //             A2 each chunk writes its light slots into the row lists (rows x ascending ids);
-//                Drop / Unbounded: with each light's id and tile span in that row (rowSpan
+//                Unbounded: with each light's id and tile span in that row (rowSpan
 //                computed here while the light's record is hot, each tile-row boundary
 //                line's span once per light, 8 bytes per entry)
 //             B  rows handed out dynamically; a row owns its tiles, so no atomics: the
 //                lists come out in ascending id whatever the thread count.
-//                Drop: every row counts its candidates first (difference array), then after a
-//                prefix sum over the rows fills its compact lists: straight in when no tile
-//                of the row is full, else skipping full tiles with a "next non-full tile"
-//                union-find, so saturated scenes cost O(lights) per row (or the vector row
-//                sweep, as above).
 //             (Unbounded adds a prefix sum over tiles and a fill pass.)
 //
 // Importance of light L for tile T (Importance policy):

@@ -171,6 +171,59 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
 }
 #endif
 
+#if defined(__SSE2__)
+// tl_sphereSpanOnLine (light_bounds.h) for four (light, screen line) pairs at once, operation for
+// operation, so lane k equals the scalar call bit for bit (tested): view-space centres c, radii r,
+// the lines' slopes k and q = sqrt(1 + k^2) (tl_screenLineSlope); nearZ and proj[0][0], proj[2][0],
+// the viewport width as in the scalar call. x0, x1: the span in pixels, (BIG, -BIG) when empty.
+// Every branch of the scalar code becomes a lane mask; lanes a branch skips compute garbage
+// (NaN) that the masks never let through.
+inline V4 vecAbs(V4 v) { return (V4)((M4)v & 0x7fffffff); }
+inline V4 vecSqrtRaw(V4 v) { return (V4)_mm_sqrt_ps((__m128)v); }
+inline void lineSpanVec4(V4 cx, V4 cy, V4 cz, V4 r, V4 k, V4 q, float nearZ, float p00, float p20, float width,
+                         V4& x0, V4& x1)
+{
+    const V4 zero = {}, big = zero + 1e30f;   // TL_BOUNDS_BIG
+    const V4 d0 = -cz;
+    const V4 invQ = (zero + 1.0f) / q;
+    const V4 dist = (cy - k * d0) * invQ;
+    const M4 in = ~(vecAbs(dist) >= r);
+    const V4 rho = vecSqrtRaw(r * r - dist * dist);
+    const V4 tc = (k * cy + d0) * invQ;
+    // tl_discRatioRange(a0 = c.x, b0 = tc, rho, bMin = nearZ * q): only its x and z matter here.
+    const V4 bMin = nearZ * q;
+    V4 rx = big, rz = -big;
+    const M4 ok = ~(tc + rho <= bMin);
+    const V4 l2 = cx * cx + tc * tc;
+    const V4 rho2 = rho * rho;
+    const M4 tangent = ok & (l2 > rho2);
+    const V4 t2 = l2 - rho2;
+    const V4 k1 = t2 / l2;
+    const V4 k2 = rho * vecSqrtRaw(t2) / l2;
+    const V4 p1x = cx * k1 - tc * k2, p1y = tc * k1 + cx * k2;
+    const V4 p2x = cx * k1 + tc * k2, p2y = tc * k1 - cx * k2;
+    M4 m = tangent & (p1y >= bMin);
+    V4 ratio = p1x / p1y;
+    rx = (m & (ratio < rx)) ? ratio : rx;
+    rz = (m & (ratio > rz)) ? ratio : rz;
+    m = tangent & (p2y >= bMin);
+    ratio = p2x / p2y;
+    rx = (m & (ratio < rx)) ? ratio : rx;
+    rz = (m & (ratio > rz)) ? ratio : rz;
+    const V4 h = bMin - tc;
+    const M4 chord = ok & (vecAbs(h) < rho);
+    const V4 w = vecSqrtRaw(rho2 - h * h);
+    const V4 q0 = (cx - w) / bMin, q1 = (cx + w) / bMin;
+    rx = (chord & (q0 < rx)) ? q0 : rx;
+    rz = (chord & (q1 > rz)) ? q1 : rz;
+    const M4 empty = ~in | (rx > rz);
+    const V4 px0 = ((p00 * (rx * q) - p20) * 0.5f + 0.5f) * width;
+    const V4 px1 = ((p00 * (rz * q) - p20) * 0.5f + 0.5f) * width;
+    x0 = empty ? big : px0;
+    x1 = empty ? -big : px1;
+}
+#endif
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define TL_SPHERE_AVX512 1
 // 16 lights per step (callers check __builtin_cpu_supports("avx512f")): the same operations as

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -331,3 +332,54 @@ TEST(SphereSoa, VectorLanesEqualScalar)
         }
     }
 }
+
+// The fast binner's 4-lane spans on screen lines (SphereSoa.h, lineSpanVec4: row refinement)
+// against tl_sphereSpanOnLine lane by lane, bit for bit: random view-space spheres (in front,
+// crossing the near plane, holding the eye, behind it) against every tile-row boundary line,
+// lines that miss included. A mismatch here would make the fast variant's refined rows differ from
+// the thesis loop's.
+#if defined(__SSE2__)
+TEST(SphereSoa, LineSpanLanesEqualScalar)
+{
+    using namespace tl::binning::detail;
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const glm::mat4 proj = test::makeProj(60.0f, g);
+    const float nearZ = gpu::tl_projNearFar(proj).x;
+    std::vector<glm::vec2> kq;
+    for (uint32_t j = 0; j <= g.tilesY; ++j)
+        kq.push_back(gpu::tl_screenLineSlope(proj, VP, float(std::min(j * g.tileSize, g.height))));
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    size_t nonEmpty = 0, empty = 0, nearCut = 0;
+    for (int n = 0; n < 20000; ++n) {
+        glm::vec3 c[4];
+        float r[4];
+        glm::vec2 line[4];
+        for (int k = 0; k < 4; ++k) {
+            const int kind = (n + k) % 4;   // far, near-plane crossing, around the eye, behind
+            const float d = kind == 0 ? 2.0f + 40.0f * (u(rng) + 1.0f) : kind == 1 ? nearZ + 0.5f * u(rng)
+                          : kind == 2 ? 0.3f * u(rng) : -5.0f - 3.0f * u(rng);
+            c[k] = glm::vec3(d * 0.8f * u(rng), d * 0.5f * u(rng), -d);
+            r[k] = kind == 2 ? 0.5f + std::abs(u(rng)) : 0.05f + 3.0f * std::abs(u(rng));
+            line[k] = kq[size_t(n * 7 + k) % kq.size()];
+            nearCut += kind == 1;
+        }
+        const V4 cx = {c[0].x, c[1].x, c[2].x, c[3].x}, cy = {c[0].y, c[1].y, c[2].y, c[3].y};
+        const V4 cz = {c[0].z, c[1].z, c[2].z, c[3].z}, rv = {r[0], r[1], r[2], r[3]};
+        const V4 k = {line[0].x, line[1].x, line[2].x, line[3].x}, q = {line[0].y, line[1].y, line[2].y, line[3].y};
+        V4 x0, x1;
+        lineSpanVec4(cx, cy, cz, rv, k, q, nearZ, proj[0][0], proj[2][0], VP.x, x0, x1);
+        for (int l = 0; l < 4; ++l) {
+            const glm::vec2 ref = gpu::tl_sphereSpanOnLine(c[l], r[l], line[l], nearZ, proj, VP);
+            const float got[2] = {x0[l], x1[l]};
+            ASSERT_EQ(std::memcmp(got, &ref.x, sizeof got), 0)
+                << "lane " << l << " c " << c[l].x << " " << c[l].y << " " << c[l].z << " r " << r[l] << ": " << got[0]
+                << " " << got[1] << " against " << ref.x << " " << ref.y;
+            (ref.x <= ref.y ? nonEmpty : empty) += 1;
+        }
+    }
+    EXPECT_GT(nonEmpty, 5000u);
+    EXPECT_GT(empty, 5000u);
+    EXPECT_GT(nearCut, 1000u);
+}
+#endif
