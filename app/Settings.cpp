@@ -40,7 +40,7 @@ std::vector<SettingsField> makeFields() {
         F("cpu_layout", cpuLayout, "Tiling", "Upload layout of CPU tile lists: the thesis's 3D texture, or compact SSBO lists", 0, 0,
           {"texture3d", "compact"}, false, true),
         F("row_spans", rowSpans, "Tiling", "CPU tiler, sphere bounds: per tile row, only the tiles the sphere really reaches in that row (tighter lists; "
-          "costs the binning several times over; the thesis binned whole rects, as the GPU tilers do)", 0, 1, {}, false, true),
+          "costs the CPU binning 2-3x at 2000 lights, more where tiles saturate; the thesis binned whole rects, as the GPU tilers do)", 0, 1, {}, false, true),
         F("tile_memory_budget_mb", tileMemoryBudgetMb, "Tiling", "Refuse tile lists larger than this (MiB): tiles x depth x 4 bytes", 1, 1 << 20),
         F("cluster_slices", clusterSlices, "Clustered", "clustered: depth slices per screen tile, spaced exponentially from the near to the far plane", 1, 64, {}, false, true),
         F("cluster_near", clusterNear, "Clustered", "clustered: view distance where the first depth slice ends (m); the other slices are exponential from there to the far plane, so they are finer where the geometry is (0 = all slices exponential from the near plane)", 0, 100000, {}, false, true),
