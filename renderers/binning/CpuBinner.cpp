@@ -402,15 +402,16 @@ struct Scratch {
     std::vector<uint32_t> bandHist;  // rectsChunk: 4 interleaved per-band difference arrays
     std::vector<uint32_t> bandNext, rowNext, rowFull;
     // The vector row sweep's input (ids ascending; padded to whole steps with lights that cover
-    // nothing): a band's rects (sweepBand, fillBandSaturated, fillBandDirect); seg*: the lights one segment gathered from it (segY*: a direct band's);
-    // dir*: of those, a direct band's lights covering one of its rows.
+    // nothing): a band's rects (sweepBand, fillBandSaturated, fillBandDirect); seg*: the lights
+    // one segment gathered from it (segY*: a direct band's); dir*: of those, a direct band's
+    // lights covering one of its rows.
     std::vector<uint32_t> swId, segId, dirId;
-    // binFastRects with refineRows: the chunk's refined lights' records, and per (light, boundary
-    // line) pair the inputs of tl_sphereSpanOnLine (SoA, 4-lane padded) and its span
+    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1, dirX0, dirX1;
+    // refineChunk: the chunk's refined lights' records, and per (light, boundary line) pair the
+    // inputs of tl_sphereSpanOnLine (SoA, padded to whole 4-lane steps) and its span
     std::vector<LightRec> refRecs;
     std::vector<float> lnCx, lnCy, lnCz, lnR, lnK, lnQ;
     std::vector<glm::vec2> lnSpan;
-    std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1, dirX0, dirX1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -1493,6 +1494,8 @@ struct CpuBinner::Impl {
     uint32_t* chunkCursors(Scratch& s, uint32_t c, uint32_t lines) const;
     void rectsChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, uint32_t chunk, Scratch& s,
                     uint32_t* bandCounts);
+    size_t refineChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f, uint32_t chunk,
+                       Scratch& s);
     void prepareLines(uint32_t lines, uint32_t tiles);
     void packLines(uint32_t lines, TileLists& out);
     void compactHeaders(uint32_t line, size_t firstTile, uint32_t tiles, uint32_t depth, TileLists& out) const;
@@ -1712,11 +1715,99 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
     }
 }
 
-// Fast, Drop policy on plain rects (refineRows off, or not the sphere method), in the phases of
+// Row refinement of a chunk's rects rects[i0, i1) (binFastRects, refineRows), into
+// chunkRows[chunk] in the same order; returns how many. A light of 3+ x 3+ tiles (rowSpan refines
+// only those) becomes one rect per row it reaches, that row's span; the others stay whole. The
+// spans are rowSpan's, from the thesis loop's own record of the light, with the spans on the rows'
+// boundary lines (tl_sphereSpanOnLine) computed 4 (light, line) pairs at a time beforehand
+// (lineSpanVec4: the same values), so both variants list the same tiles.
+size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
+                                    uint32_t chunk, Scratch& s)
+{
+    [[maybe_unused]] const TileGrid& g = f.grid;   // (the assert)
+    const TileRect* dst = rects.data();
+    auto refined = [](const TileRect& r) { return r.ty1 - r.ty0 >= 2 && r.tx1 - r.tx0 >= 2; };
+    size_t need = 0, nRef = 0, nLines = 0;
+    for (size_t e = i0; e < i1; ++e) {
+        const size_t h = size_t(dst[e].ty1 - dst[e].ty0 + 1);
+        const bool ref = refined(dst[e]);
+        need += ref ? h : 1;
+        nRef += ref;
+        nLines += ref ? h + 1 : 0;
+    }
+    growTo(s.refRecs, nRef);
+    const size_t padded = (nLines + 3) & ~size_t(3);
+    for (std::vector<float>* v : {&s.lnCx, &s.lnCy, &s.lnCz, &s.lnR, &s.lnK, &s.lnQ}) growTo(*v, padded);
+    growTo(s.lnSpan, padded);
+    size_t j = 0, p = 0;
+    for (size_t e = i0; e < i1; ++e) {
+        const TileRect r = dst[e];
+        if (!refined(r)) continue;
+        // (computeRec's record, without what rowSpan does not read: the tiles are r's, no weight)
+        LightRec& l = s.refRecs[j++];
+        glm::vec3 c;
+        glm::vec4 rect;
+        const detail::SphereStatus st = detail::sphereScalar(f.sf, lights[r.id], c, rect);
+        l.rect = sphereRectFinish(st, c, lights[r.id].w, rect, f);
+        l.center = c;
+        l.radius = lights[r.id].w;
+        l.id = r.id;
+        l.tx0 = r.tx0, l.ty0 = r.ty0, l.tx1 = r.tx1, l.ty1 = r.ty1;
+        l.ext = gpu::tl_sphereExtremesX(c, l.radius, f.view.proj, f.view.viewport);
+        assert(st != detail::SphereCulled &&
+               gpu::tl_pixelRectToTiles(l.rect, g.tileSize, g.tilesX, g.tilesY) == glm::ivec4(r.tx0, r.ty0, r.tx1, r.ty1));
+        for (int line = r.ty0; line <= r.ty1 + 1; ++line, ++p) {
+            s.lnCx[p] = l.center.x, s.lnCy[p] = l.center.y, s.lnCz[p] = l.center.z, s.lnR[p] = l.radius;
+            s.lnK[p] = f.lineKq[line].x, s.lnQ[p] = f.lineKq[line].y;
+        }
+    }
+    for (; p < padded; ++p)   // (padding lanes: a line no sphere reaches)
+        s.lnCx[p] = s.lnCy[p] = 0.0f, s.lnCz[p] = -1.0f, s.lnR[p] = 0.0f, s.lnK[p] = 0.0f, s.lnQ[p] = 1.0f;
+    size_t q = 0;
+#if defined(__SSE2__)
+    for (; q + 4 <= padded; q += 4) {
+        auto ld = [q](const std::vector<float>& v) {
+            detail::V4 x;
+            std::memcpy(&x, v.data() + q, sizeof x);
+            return x;
+        };
+        detail::V4 x0, x1;
+        detail::lineSpanVec4(ld(s.lnCx), ld(s.lnCy), ld(s.lnCz), ld(s.lnR), ld(s.lnK), ld(s.lnQ), f.view.nearZ,
+                             f.view.proj[0][0], f.view.proj[2][0], f.view.viewport.x, x0, x1);
+        for (int k = 0; k < 4; ++k) s.lnSpan[q + k] = glm::vec2(x0[k], x1[k]);
+    }
+#endif
+    for (; q < nLines; ++q)
+        s.lnSpan[q] = gpu::tl_sphereSpanOnLine(glm::vec3(s.lnCx[q], s.lnCy[q], s.lnCz[q]), s.lnR[q],
+                                               glm::vec2(s.lnK[q], s.lnQ[q]), f.view.nearZ, f.view.proj, f.view.viewport);
+    std::vector<TileRect>& rows = chunkRows[chunk];
+    growTo(rows, need);
+    size_t k = 0;
+    j = 0, p = 0;
+    for (size_t e = i0; e < i1; ++e) {
+        const TileRect r = dst[e];
+        if (!refined(r)) {
+            rows[k++] = r;
+            continue;
+        }
+        const LightRec& l = s.refRecs[j++];
+        const glm::vec2* spans = s.lnSpan.data() + p;   // (lines ty0 .. ty1 + 1)
+        p += size_t(r.ty1 - r.ty0 + 2);
+        const uint32_t line0 = uint32_t(r.ty0);
+        for (int ty = r.ty0; ty <= r.ty1; ++ty) {
+            const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, [spans, line0](uint32_t line) { return spans[line - line0]; });
+            if (sp.tx0 <= sp.tx1) rows[k++] = {r.id, int16_t(sp.tx0), int16_t(ty), int16_t(sp.tx1), int16_t(ty)};
+        }
+    }
+    return k;
+}
+
+// Fast, Drop policy (plain rects, or refineRows' rects per row: refineChunk), in the phases of
 // binFastRects (tasks claimed by whichever threads are there, steps between phases):
 //   0  per chunk of lights (1-4 per thread): cull + bounds (sphere: 4 or 16 lights per SIMD op,
-//      closed form, SphereSoa.h), tile rects stored compacted from the chunk's first light,
-//      the chunk's count of rects per band of BAND_ROWS tile rows  | prefix sums
+//      closed form, SphereSoa.h), tile rects stored compacted from the chunk's first light
+//      (refineRows: then cut into rows, refineChunk), the chunk's count of rects per band of
+//      BAND_ROWS tile rows  | prefix sums
 //   1  per chunk: its rects copied into the band lists (chunk order + ascending slots =
 //      ascending id)
 //   2  per band (dearest first; a band owns its tiles): per light O(1) on a 2D difference grid
@@ -1804,86 +1895,8 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     const TileRect* out = dst + i0;
     size_t nOut = slot - i0;
     if (f.refine) {
-        // Row refinement: a light of 3+ x 3+ tiles (rowSpan refines only those) becomes one rect
-        // per row it reaches, that row's span; the others stay whole. The spans are rowSpan's,
-        // from the thesis loop's own record of the light, with the spans on the rows' boundary
-        // lines (tl_sphereSpanOnLine) computed 4 (light, line) pairs at a time beforehand
-        // (lineSpanVec4: the same values), so both variants list the same tiles.
-        auto refined = [](const TileRect& r) { return r.ty1 - r.ty0 >= 2 && r.tx1 - r.tx0 >= 2; };
-        size_t need = 0, nRef = 0, nLines = 0;
-        for (size_t e = i0; e < slot; ++e) {
-            const size_t h = size_t(dst[e].ty1 - dst[e].ty0 + 1);
-            const bool ref = refined(dst[e]);
-            need += ref ? h : 1;
-            nRef += ref;
-            nLines += ref ? h + 1 : 0;
-        }
-        growTo(s.refRecs, nRef);
-        const size_t padded = (nLines + 3) & ~size_t(3);
-        for (std::vector<float>* v : {&s.lnCx, &s.lnCy, &s.lnCz, &s.lnR, &s.lnK, &s.lnQ}) growTo(*v, padded);
-        growTo(s.lnSpan, padded);
-        size_t j = 0, p = 0;
-        for (size_t e = i0; e < slot; ++e) {
-            const TileRect r = dst[e];
-            if (!refined(r)) continue;
-            // (computeRec's record, without what rowSpan does not read: the tiles are r's, no weight)
-            LightRec& l = s.refRecs[j++];
-            glm::vec3 c;
-            glm::vec4 rect;
-            const detail::SphereStatus st = detail::sphereScalar(f.sf, lights[r.id], c, rect);
-            l.rect = sphereRectFinish(st, c, lights[r.id].w, rect, f);
-            l.center = c;
-            l.radius = lights[r.id].w;
-            l.id = r.id;
-            l.tx0 = r.tx0, l.ty0 = r.ty0, l.tx1 = r.tx1, l.ty1 = r.ty1;
-            l.ext = gpu::tl_sphereExtremesX(c, l.radius, f.view.proj, f.view.viewport);
-            assert(st != detail::SphereCulled &&
-                   gpu::tl_pixelRectToTiles(l.rect, g.tileSize, g.tilesX, g.tilesY) == glm::ivec4(r.tx0, r.ty0, r.tx1, r.ty1));
-            for (int line = r.ty0; line <= r.ty1 + 1; ++line, ++p) {
-                s.lnCx[p] = l.center.x, s.lnCy[p] = l.center.y, s.lnCz[p] = l.center.z, s.lnR[p] = l.radius;
-                s.lnK[p] = f.lineKq[line].x, s.lnQ[p] = f.lineKq[line].y;
-            }
-        }
-        for (; p < padded; ++p)   // (padding lanes: a line no sphere reaches)
-            s.lnCx[p] = s.lnCy[p] = 0.0f, s.lnCz[p] = -1.0f, s.lnR[p] = 0.0f, s.lnK[p] = 0.0f, s.lnQ[p] = 1.0f;
-        size_t q = 0;
-#if defined(__SSE2__)
-        for (; q + 4 <= padded; q += 4) {
-            auto ld = [q](const std::vector<float>& v) {
-                detail::V4 x;
-                std::memcpy(&x, v.data() + q, sizeof x);
-                return x;
-            };
-            detail::V4 x0, x1;
-            detail::lineSpanVec4(ld(s.lnCx), ld(s.lnCy), ld(s.lnCz), ld(s.lnR), ld(s.lnK), ld(s.lnQ), f.view.nearZ,
-                                 f.view.proj[0][0], f.view.proj[2][0], f.view.viewport.x, x0, x1);
-            for (int k = 0; k < 4; ++k) s.lnSpan[q + k] = glm::vec2(x0[k], x1[k]);
-        }
-#endif
-        for (; q < nLines; ++q)
-            s.lnSpan[q] = gpu::tl_sphereSpanOnLine(glm::vec3(s.lnCx[q], s.lnCy[q], s.lnCz[q]), s.lnR[q],
-                                                   glm::vec2(s.lnK[q], s.lnQ[q]), f.view.nearZ, f.view.proj, f.view.viewport);
-        std::vector<TileRect>& rows = chunkRows[chunk];
-        growTo(rows, need);
-        size_t k = 0;
-        j = 0, p = 0;
-        for (size_t e = i0; e < slot; ++e) {
-            const TileRect r = dst[e];
-            if (!refined(r)) {
-                rows[k++] = r;
-                continue;
-            }
-            const LightRec& l = s.refRecs[j++];
-            const glm::vec2* spans = s.lnSpan.data() + p;   // (lines ty0 .. ty1 + 1)
-            p += size_t(r.ty1 - r.ty0 + 2);
-            const uint32_t line0 = uint32_t(r.ty0);
-            for (int ty = r.ty0; ty <= r.ty1; ++ty) {
-                const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, [spans, line0](uint32_t line) { return spans[line - line0]; });
-                if (sp.tx0 <= sp.tx1) rows[k++] = {r.id, int16_t(sp.tx0), int16_t(ty), int16_t(sp.tx1), int16_t(ty)};
-            }
-        }
-        out = rows.data();
-        nOut = k;
+        nOut = refineChunk(lights, i0, slot, f, chunk, s);
+        out = chunkRows[chunk].data();
     }
     chunkRectPtr[chunk] = out;
     chunkRectCount[chunk] = uint32_t(nOut);
