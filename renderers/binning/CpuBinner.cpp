@@ -407,11 +407,8 @@ struct Scratch {
     // lights covering one of its rows.
     std::vector<uint32_t> swId, segId, dirId;
     std::vector<int32_t> swX0, swX1, swY0, swY1, segX0, segX1, segY0, segY1, dirX0, dirX1;
-    // refineChunk: the chunk's refined lights' records, and per (light, boundary line) pair the
-    // inputs of tl_sphereSpanOnLine (SoA, padded to whole 4-lane steps) and its span
-    std::vector<LightRec> refRecs;
-    std::vector<float> lnCx, lnCy, lnCz, lnR, lnK, lnQ;
-    std::vector<glm::vec2> lnSpan;
+    // refineChunk: one light's spans on its rows' boundary lines (x0, x1; whole 4-lane steps)
+    std::vector<float> lnX0, lnX1;
     alignas(64) char pad[64];        // keep neighbouring threads' scratch headers apart
 };
 
@@ -1440,6 +1437,10 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> candOffset, candCursor;
     std::vector<Candidate> cand;
     std::vector<glm::vec2> lineKq;           // per row boundary, see FrameCtx
+    std::vector<float> lineKs, lineQs;       // the same as k and q arrays (refineChunk's 4-line loads),
+                                             // 3 padding lines past the last (k 0, q 1)
+    const float* lineK = nullptr;
+    const float* lineQ = nullptr;
 
     ThreadChoice threadChoice;   // threads == 0: one thread or all, per frame (ThreadChoice.h)
     bool choiceMade = false;     // startFast asked threadChoice: bin() records the time
@@ -1727,24 +1728,23 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
     [[maybe_unused]] const TileGrid& g = f.grid;   // (the assert)
     const TileRect* dst = rects.data();
     auto refined = [](const TileRect& r) { return r.ty1 - r.ty0 >= 2 && r.tx1 - r.tx0 >= 2; };
-    size_t need = 0, nRef = 0, nLines = 0;
-    for (size_t e = i0; e < i1; ++e) {
-        const size_t h = size_t(dst[e].ty1 - dst[e].ty0 + 1);
-        const bool ref = refined(dst[e]);
-        need += ref ? h : 1;
-        nRef += ref;
-        nLines += ref ? h + 1 : 0;
-    }
-    growTo(s.refRecs, nRef);
-    const size_t padded = (nLines + 3) & ~size_t(3);
-    for (std::vector<float>* v : {&s.lnCx, &s.lnCy, &s.lnCz, &s.lnR, &s.lnK, &s.lnQ}) growTo(*v, padded);
-    growTo(s.lnSpan, padded);
-    size_t j = 0, p = 0;
+    size_t need = 0;
+    for (size_t e = i0; e < i1; ++e) need += refined(dst[e]) ? size_t(dst[e].ty1 - dst[e].ty0 + 1) : 1;
+    std::vector<TileRect>& rows = chunkRows[chunk];
+    growTo(rows, need);
+    growTo(s.lnX0, f.grid.tilesY + 4);
+    growTo(s.lnX1, f.grid.tilesY + 4);
+    float* x0s = s.lnX0.data();
+    float* x1s = s.lnX1.data();
+    size_t k = 0;
     for (size_t e = i0; e < i1; ++e) {
         const TileRect r = dst[e];
-        if (!refined(r)) continue;
+        if (!refined(r)) {
+            rows[k++] = r;
+            continue;
+        }
         // (computeRec's record, without what rowSpan does not read: the tiles are r's, no weight)
-        LightRec& l = s.refRecs[j++];
+        LightRec l;
         glm::vec3 c;
         glm::vec4 rect;
         const detail::SphereStatus st = detail::sphereScalar(f.sf, lights[r.id], c, rect);
@@ -1756,46 +1756,31 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
         l.ext = gpu::tl_sphereExtremesX(c, l.radius, f.view.proj, f.view.viewport);
         assert(st != detail::SphereCulled &&
                gpu::tl_pixelRectToTiles(l.rect, g.tileSize, g.tilesX, g.tilesY) == glm::ivec4(r.tx0, r.ty0, r.tx1, r.ty1));
-        for (int line = r.ty0; line <= r.ty1 + 1; ++line, ++p) {
-            s.lnCx[p] = l.center.x, s.lnCy[p] = l.center.y, s.lnCz[p] = l.center.z, s.lnR[p] = l.radius;
-            s.lnK[p] = f.lineKq[line].x, s.lnQ[p] = f.lineKq[line].y;
-        }
-    }
-    for (; p < padded; ++p)   // (padding lanes: a line no sphere reaches)
-        s.lnCx[p] = s.lnCy[p] = 0.0f, s.lnCz[p] = -1.0f, s.lnR[p] = 0.0f, s.lnK[p] = 0.0f, s.lnQ[p] = 1.0f;
-    size_t q = 0;
+        // Its spans on the boundary lines ty0 .. ty1 + 1, four lines per step (past ty1 + 1: the
+        // padding lines of lineK / lineQ, results unused).
+        const uint32_t line0 = uint32_t(r.ty0), lines = uint32_t(r.ty1 - r.ty0 + 2);
+        uint32_t j = 0;
 #if defined(__SSE2__)
-    for (; q + 4 <= padded; q += 4) {
-        auto ld = [q](const std::vector<float>& v) {
-            detail::V4 x;
-            std::memcpy(&x, v.data() + q, sizeof x);
-            return x;
-        };
-        detail::V4 x0, x1;
-        detail::lineSpanVec4(ld(s.lnCx), ld(s.lnCy), ld(s.lnCz), ld(s.lnR), ld(s.lnK), ld(s.lnQ), f.view.nearZ,
-                             f.view.proj[0][0], f.view.proj[2][0], f.view.viewport.x, x0, x1);
-        for (int k = 0; k < 4; ++k) s.lnSpan[q + k] = glm::vec2(x0[k], x1[k]);
-    }
-#endif
-    for (; q < nLines; ++q)
-        s.lnSpan[q] = gpu::tl_sphereSpanOnLine(glm::vec3(s.lnCx[q], s.lnCy[q], s.lnCz[q]), s.lnR[q],
-                                               glm::vec2(s.lnK[q], s.lnQ[q]), f.view.nearZ, f.view.proj, f.view.viewport);
-    std::vector<TileRect>& rows = chunkRows[chunk];
-    growTo(rows, need);
-    size_t k = 0;
-    j = 0, p = 0;
-    for (size_t e = i0; e < i1; ++e) {
-        const TileRect r = dst[e];
-        if (!refined(r)) {
-            rows[k++] = r;
-            continue;
+        const detail::V4 zero = {}, cx = zero + c.x, cy = zero + c.y, cz = zero + c.z, rv = zero + l.radius;
+        for (; j < lines; j += 4) {
+            detail::V4 kv, qv, x0, x1;
+            std::memcpy(&kv, lineK + line0 + j, sizeof kv);
+            std::memcpy(&qv, lineQ + line0 + j, sizeof qv);
+            detail::lineSpanVec4(cx, cy, cz, rv, kv, qv, f.view.nearZ, f.view.proj[0][0], f.view.proj[2][0],
+                                 f.view.viewport.x, x0, x1);
+            std::memcpy(x0s + j, &x0, sizeof x0);
+            std::memcpy(x1s + j, &x1, sizeof x1);
         }
-        const LightRec& l = s.refRecs[j++];
-        const glm::vec2* spans = s.lnSpan.data() + p;   // (lines ty0 .. ty1 + 1)
-        p += size_t(r.ty1 - r.ty0 + 2);
-        const uint32_t line0 = uint32_t(r.ty0);
+#endif
+        for (; j < lines; ++j) {
+            const glm::vec2 v = gpu::tl_sphereSpanOnLine(c, l.radius, f.lineKq[line0 + j], f.view.nearZ, f.view.proj,
+                                                         f.view.viewport);
+            x0s[j] = v.x, x1s[j] = v.y;
+        }
         for (int ty = r.ty0; ty <= r.ty1; ++ty) {
-            const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, [spans, line0](uint32_t line) { return spans[line - line0]; });
+            const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, [x0s, x1s, line0](uint32_t line) {
+                return glm::vec2(x0s[line - line0], x1s[line - line0]);
+            });
             if (sp.tx0 <= sp.tx1) rows[k++] = {r.id, int16_t(sp.tx0), int16_t(ty), int16_t(sp.tx1), int16_t(ty)};
         }
     }
@@ -2683,6 +2668,14 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     for (uint32_t j = 0; j <= grid.tilesY; ++j)
         mImpl->lineKq[j] = gpu::tl_screenLineSlope(p, f.view.viewport, float(std::min(j * grid.tileSize, grid.height)));
     f.lineKq = mImpl->lineKq.data();
+    growTo(mImpl->lineKs, grid.tilesY + 4);
+    growTo(mImpl->lineQs, grid.tilesY + 4);
+    for (uint32_t j = 0; j < grid.tilesY + 4; ++j) {
+        mImpl->lineKs[j] = j <= grid.tilesY ? mImpl->lineKq[j].x : 0.0f;
+        mImpl->lineQs[j] = j <= grid.tilesY ? mImpl->lineKq[j].y : 1.0f;
+    }
+    mImpl->lineK = mImpl->lineKs.data();
+    mImpl->lineQ = mImpl->lineQs.data();
     if ((grid.tileSize & (grid.tileSize - 1)) == 0) f.tileInv = 1.0f / float(grid.tileSize);
     f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);
     mImpl->prepareOut(f, out);
