@@ -1720,7 +1720,7 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 // chunkRows[chunk] in the same order; returns how many. A light of 3+ x 3+ tiles (rowSpan refines
 // only those) becomes one rect per row it reaches, that row's span; the others stay whole. The
 // spans are rowSpan's, from the thesis loop's own record of the light, with the spans on the rows'
-// boundary lines (tl_sphereSpanOnLine) computed 4 (light, line) pairs at a time beforehand
+// boundary lines (tl_sphereSpanOnLine) computed four lines at a time beforehand
 // (lineSpanVec4: the same values), so both variants list the same tiles.
 size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
                                     uint32_t chunk, Scratch& s)

@@ -63,7 +63,7 @@
 //   Fast, Drop with refineRows: the bounds pass cuts every light that rowSpan refines (3+ x 3+
 //           tiles) into one rect per row it reaches (the row's span from the thesis loop's own
 //           record of the light); its spans on the rows' boundary lines (tl_sphereSpanOnLine)
-//           are computed first, 4 (light, line) pairs per SSE step (lineSpanVec4, the same
+//           are computed first, four lines of the light per SSE step (lineSpanVec4, the same
 //           values bit for bit). The rest of the pipeline above runs on those rects unchanged.
 //   Fast, otherwise (Importance, Unbounded):
 //           the same phases of claimed tasks as above (the caller never waits for a worker):
