@@ -209,7 +209,10 @@ struct FrameCtx {
     bool refine = false;   // refineRows && method == Sphere
     uint32_t depth = 1;
     std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
-    const glm::vec2* lineKq = nullptr;     // tl_screenLineSlope of row boundary j (y = min(jS, H))
+    // refine: tl_screenLineSlope (k, q) of row boundary j (y = min(jS, H)), as two arrays (4-line
+    // vector loads), 3 padding lines past the last (k 0, q 1)
+    const float* lineK = nullptr;
+    const float* lineQ = nullptr;
     float tileInv = 0.0f;                  // 1 / tile size where that is a power of two, else 0
     detail::SphereFrame sf;                // Sphere method: planes, view, proj terms (SphereSoa.h)
 };
@@ -240,6 +243,9 @@ struct RowSpan {
 };
 
 enum class RecResult { Culled, Offscreen, Tiles };
+
+// Which lights rowSpan refines: tile rects of 3+ x 3+ tiles (below that it buys little).
+inline bool refinesRows(int tx0, int ty0, int tx1, int ty1) { return ty1 - ty0 >= 2 && tx1 - tx0 >= 2; }
 
 // Pixel rect of a visible sphere: the closed form (clipped) when it is fully beyond the near
 // plane, else the exact near-clipped projection.
@@ -281,7 +287,7 @@ inline RecResult computeRec(uint32_t id, const glm::vec4& light, const FrameCtx&
     out.ty0 = int16_t(t.y);
     out.tx1 = int16_t(t.z);
     out.ty1 = int16_t(t.w);
-    if (f.refine && t.w - t.y >= 2 && t.z - t.x >= 2)  // rowSpan refines lights of 3+ x 3+ tiles
+    if (f.refine && refinesRows(t.x, t.y, t.z, t.w))
         out.ext = gpu::tl_sphereExtremesX(c, r, f.view.proj, f.view.viewport);
     return RecResult::Tiles;
 }
@@ -303,7 +309,8 @@ struct LineSpanCache {
 inline glm::vec2 spanOnLine(const LightRec& l, uint32_t line, const FrameCtx& f, LineSpanCache* cache)
 {
     if (cache && cache->line[line & 1u] == line) return cache->span[line & 1u];
-    const glm::vec2 v = gpu::tl_sphereSpanOnLine(l.center, l.radius, f.lineKq[line], f.view.nearZ, f.view.proj, f.view.viewport);
+    const glm::vec2 v = gpu::tl_sphereSpanOnLine(l.center, l.radius, glm::vec2(f.lineK[line], f.lineQ[line]), f.view.nearZ,
+                                                 f.view.proj, f.view.viewport);
     if (cache) cache->line[line & 1u] = line, cache->span[line & 1u] = v;
     return v;
 }
@@ -327,7 +334,7 @@ inline glm::ivec2 pixelSpanToTiles(float x0, float x1, const FrameCtx& f)
 // (lineSpan(line): the light's span on boundary line `line`, spanOnLine's value however it is found)
 template <class LineSpan> inline RowSpan rowSpanWith(const LightRec& l, uint32_t ty, const FrameCtx& f, LineSpan&& lineSpan)
 {
-    if (!f.refine || l.ty1 - l.ty0 < 2 || l.tx1 - l.tx0 < 2) return {l.rect.x, l.rect.z, l.tx0, l.tx1};
+    if (!f.refine || !refinesRows(l.tx0, l.ty0, l.tx1, l.ty1)) return {l.rect.x, l.rect.z, l.tx0, l.tx1};
     glm::vec2 s(l.rect.x, l.rect.z);
     {
         const TileGrid& g = f.grid;
@@ -1387,8 +1394,8 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> rowCursor;         // fast: write cursors, same layout
     std::vector<uint32_t> rowStart;          // rows + 1
     std::vector<uint32_t> rowList;           // slots of the lights touching each row, ascending
-    std::vector<RowEntry> rowSpans;          // Drop, Unbounded: id + tile span of each row-list entry
-    std::vector<uint32_t> chunkEnd, chunkVisible;
+    std::vector<RowEntry> rowSpans;          // Unbounded: id + tile span of each row-list entry
+    std::vector<uint32_t> chunkEnd, chunkVisible;   // binFast: where a chunk's records end; both: its visible lights
     std::vector<TileRect> rects;             // fast Drop plain rects: chunk c from its first light
     // fast Drop with refineRows: chunk c's rects with every refined light cut into its rows (one
     // rect a row, its span in that row), in ascending id; else chunk c's part of `rects`
@@ -1436,11 +1443,7 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> thesisXY;          // Drop: count then dropped, [tx * tilesY + ty]
     std::vector<uint32_t> candOffset, candCursor;
     std::vector<Candidate> cand;
-    std::vector<glm::vec2> lineKq;           // per row boundary, see FrameCtx
-    std::vector<float> lineKs, lineQs;       // the same as k and q arrays (refineChunk's 4-line loads),
-                                             // 3 padding lines past the last (k 0, q 1)
-    const float* lineK = nullptr;
-    const float* lineQ = nullptr;
+    std::vector<float> lineK, lineQ;         // refine: per row boundary, see FrameCtx
 
     ThreadChoice threadChoice;   // threads == 0: one thread or all, per frame (ThreadChoice.h)
     bool choiceMade = false;     // startFast asked threadChoice: bin() records the time
@@ -1727,7 +1730,7 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
 {
     [[maybe_unused]] const TileGrid& g = f.grid;   // (the assert)
     const TileRect* dst = rects.data();
-    auto refined = [](const TileRect& r) { return r.ty1 - r.ty0 >= 2 && r.tx1 - r.tx0 >= 2; };
+    auto refined = [](const TileRect& r) { return refinesRows(r.tx0, r.ty0, r.tx1, r.ty1); };
     size_t need = 0;
     for (size_t e = i0; e < i1; ++e) need += refined(dst[e]) ? size_t(dst[e].ty1 - dst[e].ty0 + 1) : 1;
     std::vector<TileRect>& rows = chunkRows[chunk];
@@ -1757,15 +1760,15 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
         assert(st != detail::SphereCulled &&
                gpu::tl_pixelRectToTiles(l.rect, g.tileSize, g.tilesX, g.tilesY) == glm::ivec4(r.tx0, r.ty0, r.tx1, r.ty1));
         // Its spans on the boundary lines ty0 .. ty1 + 1, four lines per step (past ty1 + 1: the
-        // padding lines of lineK / lineQ, results unused).
+        // padding lines of f.lineK / f.lineQ, results unused).
         const uint32_t line0 = uint32_t(r.ty0), lines = uint32_t(r.ty1 - r.ty0 + 2);
         uint32_t j = 0;
 #if defined(__SSE2__)
         const detail::V4 zero = {}, cx = zero + c.x, cy = zero + c.y, cz = zero + c.z, rv = zero + l.radius;
         for (; j < lines; j += 4) {
             detail::V4 kv, qv, x0, x1;
-            std::memcpy(&kv, lineK + line0 + j, sizeof kv);
-            std::memcpy(&qv, lineQ + line0 + j, sizeof qv);
+            std::memcpy(&kv, f.lineK + line0 + j, sizeof kv);
+            std::memcpy(&qv, f.lineQ + line0 + j, sizeof qv);
             detail::lineSpanVec4(cx, cy, cz, rv, kv, qv, f.view.nearZ, f.view.proj[0][0], f.view.proj[2][0],
                                  f.view.viewport.x, x0, x1);
             std::memcpy(x0s + j, &x0, sizeof x0);
@@ -1773,8 +1776,8 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
         }
 #endif
         for (; j < lines; ++j) {
-            const glm::vec2 v = gpu::tl_sphereSpanOnLine(c, l.radius, f.lineKq[line0 + j], f.view.nearZ, f.view.proj,
-                                                         f.view.viewport);
+            const glm::vec2 v = gpu::tl_sphereSpanOnLine(c, l.radius, glm::vec2(f.lineK[line0 + j], f.lineQ[line0 + j]),
+                                                         f.view.nearZ, f.view.proj, f.view.viewport);
             x0s[j] = v.x, x1s[j] = v.y;
         }
         for (int ty = r.ty0; ty <= r.ty1; ++ty) {
@@ -1875,7 +1878,6 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
             if (res == RecResult::Tiles) dst[slot++] = {uint32_t(i), l.tx0, l.ty0, l.tx1, l.ty1};
         }
     }
-    chunkEnd[chunk] = uint32_t(slot);
     chunkVisible[chunk] = visible;
     const TileRect* out = dst + i0;
     size_t nOut = slot - i0;
@@ -2558,7 +2560,7 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
     const uint32_t chunks = split.chunks;
     const uint32_t rows = f.grid.tilesY, tiles = f.grid.tileCount();
     const bool unbounded = options.overflow == OverflowPolicy::Unbounded;
-    const bool spansInA2 = options.overflow != OverflowPolicy::Importance;
+    const bool spansInA2 = unbounded;   // (Importance: slots, its rows need the records)
     growTo(recs, lights.size());
     growTo(rowCount, size_t(chunks) * rows);
     growTo(rowCursor, size_t(chunks) * rows);
@@ -2664,18 +2666,18 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
         const glm::vec4 w = viewPlanes[i] * f.view.view;  // plane in world space: row vector * view
         f.worldPlanes[i] = w / glm::length(glm::vec3(w));
     }
-    growTo(mImpl->lineKq, grid.tilesY + 1);
-    for (uint32_t j = 0; j <= grid.tilesY; ++j)
-        mImpl->lineKq[j] = gpu::tl_screenLineSlope(p, f.view.viewport, float(std::min(j * grid.tileSize, grid.height)));
-    f.lineKq = mImpl->lineKq.data();
-    growTo(mImpl->lineKs, grid.tilesY + 4);
-    growTo(mImpl->lineQs, grid.tilesY + 4);
-    for (uint32_t j = 0; j < grid.tilesY + 4; ++j) {
-        mImpl->lineKs[j] = j <= grid.tilesY ? mImpl->lineKq[j].x : 0.0f;
-        mImpl->lineQs[j] = j <= grid.tilesY ? mImpl->lineKq[j].y : 1.0f;
+    if (f.refine) {   // (only rowSpan reads the row boundaries' slopes)
+        growTo(mImpl->lineK, grid.tilesY + 4);
+        growTo(mImpl->lineQ, grid.tilesY + 4);
+        for (uint32_t j = 0; j < grid.tilesY + 4; ++j) {
+            const glm::vec2 kq = j <= grid.tilesY ? gpu::tl_screenLineSlope(p, f.view.viewport,
+                                                                            float(std::min(j * grid.tileSize, grid.height)))
+                                                  : glm::vec2(0.0f, 1.0f);
+            mImpl->lineK[j] = kq.x, mImpl->lineQ[j] = kq.y;
+        }
+        f.lineK = mImpl->lineK.data();
+        f.lineQ = mImpl->lineQ.data();
     }
-    mImpl->lineK = mImpl->lineKs.data();
-    mImpl->lineQ = mImpl->lineQs.data();
     if ((grid.tileSize & (grid.tileSize - 1)) == 0) f.tileInv = 1.0f / float(grid.tileSize);
     f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);
     mImpl->prepareOut(f, out);
