@@ -28,6 +28,8 @@
 #   E: stage D's first round and the CPU cases (< 170 s)
 #   M: session 14 (< 200 s): 1M atrium lights at r = 0.3 / 0.4 / 0.5 m (tiled-deferred, tiled-gpu,
 #      clustered; depth bounds off / bitmask), Sponza at 256 / 1024 lights x the renderers (the bar)
+#   S: session 16 (< 200 s): Sponza at 256 / 1024 lights x the renderers (the bar) at HEAD, and
+#      tiled-cpu there with each CPU tiler and row refinement on / off (the binning's share of a frame)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -38,7 +40,7 @@ STAGE="$1"; OUT="$2"; mkdir -p "$OUT"
 export LD_LIBRARY_PATH="$PWD/gpurun${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" TILELAB_SHADER_DIR="$PWD/shaders"
 BIN=gpurun/tilelab-headless
 SPONZA=gpurun/sponza/Sponza.gltf
-{ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader; nproc; lscpu | grep -i "model name"; } > "$OUT/gpu.txt" 2>&1
+{ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader; nproc; lscpu | grep -i "model name"; grep -o -m1 -w 'avx512f' /proc/cpuinfo; } > "$OUT/gpu.txt" 2>&1
 # TAR_TO=FILE: after every step, pack OUT_DIR into FILE (a device call killed by its limit still
 # returns what was packed).
 pack() { [ -n "${TAR_TO:-}" ] && tar czf "$TAR_TO.tmp" -C "$(dirname "$OUT")" "$(basename "$OUT")" && mv "$TAR_TO.tmp" "$TAR_TO"; true; }
@@ -204,6 +206,14 @@ case "$STAGE" in
       --sweep-axis light_radius=0.3,0.4,0.5
     sweep 80 sponza assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=256,1024 \
       --sweep-axis renderer=forward,deferred,tiled-cpu,tiled-gpu,tiled-deferred,clustered \
+      --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
+    ;;
+  S)
+    sweep 80 sponza assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=256,1024 \
+      --sweep-axis renderer=forward,deferred,tiled-cpu,tiled-gpu,tiled-deferred,clustered \
+      --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
+    sweep 70 sponza-cpu assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=256,1024,4096 \
+      --sweep-axis renderer=tiled-cpu --sweep-axis cpu_tiler=thesis,fast --sweep-axis row_spans=false,true \
       --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
     ;;
   C)
