@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <system_error>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -68,8 +70,18 @@ std::string csvEscape(const std::string& s) {
 }
 }  // namespace
 
+std::string makeParentDirs(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (parent.empty()) return "";
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) return "cannot create folder '" + parent.string() + "' for '" + path + "': " + ec.message();
+    return "";
+}
+
 std::string writePng(const std::string& path, int w, int h, const std::vector<uint8_t>& rgba) {
     if (w <= 0 || h <= 0 || rgba.size() < size_t(w) * h * 4) return "cannot write '" + path + "': empty image";
+    if (std::string e = makeParentDirs(path); !e.empty()) return e;
     errno = 0;
     if (!stbi_write_png(path.c_str(), w, h, 4, rgba.data(), w * 4)) return sysErr(path);
     return "";
@@ -99,6 +111,7 @@ std::string csvRow(const FrameRecord& r) {
 }
 
 std::string writeCsv(const std::string& path, const std::vector<FrameRecord>& rows) {
+    if (std::string e = makeParentDirs(path); !e.empty()) return e;
     errno = 0;
     std::ofstream out(path, std::ios::trunc);
     if (!out) return sysErr(path);
@@ -121,6 +134,7 @@ nlohmann::json lightsJson(const TileDumpInfo& info) {
 }
 
 std::string writeJson(const std::string& path, const nlohmann::json& j) {
+    if (std::string e = makeParentDirs(path); !e.empty()) return e;
     errno = 0;
     std::ofstream out(path, std::ios::trunc);
     if (!out) return sysErr(path);

@@ -14,6 +14,10 @@ namespace tl {
 
 namespace binning { struct TileLists; struct ClusterLists; }
 
+// Creates the folders above `path` that do not exist yet ("" or a message naming the folder);
+// every writer below calls it, so `--out r/results.csv` works without a `mkdir r` first.
+std::string makeParentDirs(const std::string& path);
+
 std::string writePng(const std::string& path, int width, int height, const std::vector<uint8_t>& rgbaTopRowFirst);
 // Reads a PNG into RGBA8 (tests, image comparisons).
 std::string readPng(const std::string& path, int& width, int& height, std::vector<uint8_t>& rgba);

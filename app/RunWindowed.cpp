@@ -66,7 +66,7 @@ void cameraInput(GLFWwindow* w, Camera& cam, double dt, const SceneData& scene) 
     }
     if (!io.WantCaptureKeyboard) {
         float speed = float(dt) * std::max(2.0f, glm::length(scene.bounds.size()) * 0.05f);
-        if (glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS) speed *= 4;
+        if (glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS || glfwGetKey(w, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS) speed *= 4;
         glm::vec3 f = cam.forward(), r = cam.right();
         if (glfwGetKey(w, GLFW_KEY_W) == GLFW_PRESS) cam.position += f * speed;
         if (glfwGetKey(w, GLFW_KEY_S) == GLFW_PRESS) cam.position -= f * speed;
@@ -191,7 +191,7 @@ std::string writeRecording(Lab& lab, const std::string& folder, size_t first) {
     j["gpu"] = (const char*)glGetString(GL_RENDERER);
     j["driver"] = (const char*)glGetString(GL_VERSION);
     j["frames"] = rows.size();
-    std::ofstream out(base + ".json");
+    std::ofstream out(base + ".json");   // (writeCsv made the folder)
     out << j.dump(2);
     if (!out) return "cannot write '" + base + ".json'";
     return "saved " + base + ".csv and .json (" + std::to_string(rows.size()) + " frames)";
@@ -247,10 +247,15 @@ int runWindowed(const CliResult& cli) {
 
             if (req.loadScene) pending.scene = ui.scenePath;
             if (req.savePreset) {
-                std::ofstream out(ui.presetPath);
-                out << toJson(lab.settings()).dump(2) << "\n";
-                ui.messageIsError = !out;
-                ui.message = out ? std::string("saved preset ") + ui.presetPath : std::string("cannot write '") + ui.presetPath + "'";
+                const std::string dirErr = makeParentDirs(ui.presetPath);
+                std::ofstream out;
+                if (dirErr.empty()) {
+                    out.open(ui.presetPath);
+                    out << toJson(lab.settings()).dump(2) << "\n";
+                }
+                ui.messageIsError = !dirErr.empty() || !out;
+                ui.message = !dirErr.empty() ? dirErr
+                           : out ? std::string("saved preset ") + ui.presetPath : std::string("cannot write '") + ui.presetPath + "'";
             }
             if (req.loadPreset) {
                 Settings p = pending;

@@ -208,6 +208,7 @@ std::string writeResultsJson(const std::string& path, const SweepSpec& spec, con
     j["interrupted"] = interrupted;
     j["columns"] = cols;
     j["rows"] = rows;
+    if (std::string e = makeParentDirs(path); !e.empty()) return e;
     errno = 0;
     std::ofstream out(path, std::ios::trunc);
     if (!out) return "cannot write '" + path + "': " + std::strerror(errno ? errno : EIO);
@@ -619,6 +620,10 @@ int runGrid(const SweepSpec& spec, const std::vector<SweepPoint>& points, const 
     OJson rows = OJson::array();
     std::ofstream csv;
     if (!csvPath.empty()) {
+        if (std::string e = makeParentDirs(csvPath); !e.empty()) {
+            std::fprintf(stderr, "tilelab: %s\n", e.c_str());
+            return 2;
+        }
         errno = 0;
         csv.open(csvPath, std::ios::trunc);
         if (!csv) {

@@ -63,9 +63,27 @@ TEST(Export, CsvRoundTrip) {
 }
 
 TEST(Export, UnwritablePathGivesMessage) {
+    // A folder that cannot be made (its would-be parent is a plain file; root can't either).
+    const fs::path file = fs::temp_directory_path() / "tilelab-not-a-folder";
+    { std::ofstream(file) << "x"; }
+    const std::string png = (file / "sub" / "x.png").string(), csv = (file / "x.csv").string();
     std::vector<uint8_t> px(4 * 4 * 4, 255);
-    std::string e = writePng("/nonexistent-dir/x.png", 4, 4, px);
-    EXPECT_NE(e.find("cannot write '/nonexistent-dir/x.png'"), std::string::npos) << e;
-    e = writeCsv("/nonexistent-dir/x.csv", {});
-    EXPECT_NE(e.find("cannot write '/nonexistent-dir/x.csv'"), std::string::npos) << e;
+    std::string e = writePng(png, 4, 4, px);
+    EXPECT_NE(e.find("'" + png + "'"), std::string::npos) << e;
+    EXPECT_NE(e.find("cannot"), std::string::npos) << e;
+    e = writeCsv(csv, {});
+    EXPECT_NE(e.find("'" + csv + "'"), std::string::npos) << e;
+    fs::remove(file);
+}
+
+TEST(Export, MissingFoldersAreCreated) {
+    const fs::path root = fs::temp_directory_path() / "tilelab-made-dirs";
+    fs::remove_all(root);
+    std::vector<uint8_t> px(4 * 4 * 4, 255);
+    EXPECT_EQ(writePng((root / "a" / "b" / "x.png").string(), 4, 4, px), "");
+    EXPECT_EQ(writeCsv((root / "c" / "x.csv").string(), {}), "");
+    EXPECT_TRUE(fs::is_regular_file(root / "a" / "b" / "x.png"));
+    EXPECT_TRUE(fs::is_regular_file(root / "c" / "x.csv"));
+    EXPECT_EQ(makeParentDirs("plain-name.csv"), "");   // no folder part: nothing to make
+    fs::remove_all(root);
 }

@@ -31,7 +31,11 @@ expect 2 "lights: expected an integer" --settings "$tmp/s.json"
 echo '{"lights": ' > "$tmp/s2.json"
 expect 2 "JSON syntax error" --settings "$tmp/s2.json"
 expect 2 "cannot open settings file" --settings "$tmp/none.json"
-expect 2 "cannot write" --scene atrium --lights 4 --width 32 --height 32 --screenshot /nonexistent-dir/a.png
+echo x > "$tmp/file"
+expect 2 "cannot" --scene atrium --lights 4 --width 32 --height 32 --screenshot "$tmp/file/a.png"
+# a missing output folder is made
+expect 0 "" --scene atrium --lights 4 --width 32 --height 32 --frames 1 --screenshot "$tmp/new/dir/a.png" --timings "$tmp/new/t.csv"
+[ -f "$tmp/new/dir/a.png" ] && [ -f "$tmp/new/t.csv" ] || { echo "FAIL: output folders not made"; fail=1; }
 # --help works and lists the settings flags
 "$BIN" --help | grep -q -- "--tile-depth" || { echo "FAIL: --help lacks --tile-depth"; fail=1; }
 rm -rf "$tmp"
