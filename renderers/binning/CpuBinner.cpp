@@ -213,6 +213,8 @@ struct FrameCtx {
     // vector loads), 3 padding lines past the last (k 0, q 1)
     const float* lineK = nullptr;
     const float* lineQ = nullptr;
+    const float* lineInvQ = nullptr;   // 1 / q and nearZ * q, as tl_sphereSpanOnLine computes them
+    const float* lineBMin = nullptr;
     float tileInv = 0.0f;                  // 1 / tile size where that is a power of two, else 0
     detail::SphereFrame sf;                // Sphere method: planes, view, proj terms (SphereSoa.h)
 };
@@ -1443,7 +1445,7 @@ struct CpuBinner::Impl {
     std::vector<uint32_t> thesisXY;          // Drop: count then dropped, [tx * tilesY + ty]
     std::vector<uint32_t> candOffset, candCursor;
     std::vector<Candidate> cand;
-    std::vector<float> lineK, lineQ;         // refine: per row boundary, see FrameCtx
+    std::vector<float> lineK, lineQ, lineInvQ, lineBMin;   // refine: per row boundary, see FrameCtx
 
     ThreadChoice threadChoice;   // threads == 0: one thread or all, per frame (ThreadChoice.h)
     bool choiceMade = false;     // startFast asked threadChoice: bin() records the time
@@ -1725,6 +1727,60 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 // spans are rowSpan's, from the thesis loop's own record of the light, with the spans on the rows'
 // boundary lines (tl_sphereSpanOnLine) computed four lines at a time beforehand
 // (lineSpanVec4: the same values), so both variants list the same tiles.
+#if defined(__SSE2__)
+// rowSpanWith for a refined light's rows ty, ty + 1, ... four per step, from its spans on the
+// boundary lines (x0s / x1s[line - ty0]): each lane the scalar function's comparisons, selections
+// and conversions in the same order (with a power-of-two tile size, f.tileInv > 0), so the same
+// tiles. A step stores its 4 rows and advances k by the non-empty ones (branch free); a step with
+// a lane outside pixelSpanToTiles's fast range (or past the light's last row) is left to the
+// scalar loop: returns k, and ty at the first row not done.
+inline size_t rowChoice4(const LightRec& l, const FrameCtx& f, const float* x0s, const float* x1s, int& ty,
+                         TileRect* rows, size_t k)
+{
+    using detail::V4;
+    using detail::M4;
+    const TileGrid& g = f.grid;
+    const V4 zero = {}, extX = zero + l.ext.x, extY = zero + l.ext.y, extZ = zero + l.ext.z, extW = zero + l.ext.w;
+    const V4 rx = zero + l.rect.x, rz = zero + l.rect.z, width = zero + float(g.width), inv = zero + f.tileInv;
+    const M4 lane = {0, 1, 2, 3}, izero = {}, tx0 = izero + int32_t(l.tx0), tx1 = izero + int32_t(l.tx1);
+    const M4 S = izero + int32_t(g.tileSize), H = izero + int32_t(g.height), last = izero + (int32_t(g.tilesX) - 1);
+    for (; ty + 3 <= l.ty1; ty += 4) {
+        const int j = ty - l.ty0;
+        const M4 t = izero + ty + lane;
+        const V4 y0 = __builtin_convertvector(t * S, V4);
+        const M4 top = (t + 1) * S;
+        const V4 y1 = __builtin_convertvector(top < H ? top : H, V4);
+        V4 a0, a1, b0, b1;   // x0s / x1s on lines ty + lane and ty + lane + 1
+        std::memcpy(&a0, x0s + j, sizeof a0);
+        std::memcpy(&a1, x0s + j + 1, sizeof a1);
+        std::memcpy(&b0, x1s + j, sizeof b0);
+        std::memcpy(&b1, x1s + j + 1, sizeof b1);
+        const V4 spanLo = extY < y0 ? a0 : a1;   // lineLo = ext.y < y0 ? ty : ty + 1
+        const V4 spanHi = extW < y0 ? b0 : b1;
+        const M4 loInside = (extY >= y0) & (extY <= y1), hiInside = (extW >= y0) & (extW <= y1);
+        V4 sx = loInside ? extX : spanLo, sy = hiInside ? extZ : spanHi;
+        sx = sx < rx ? rx : sx;   // std::max(rs.x, s.x)
+        sy = rz < sy ? rz : sy;   // std::min(rs.y, s.y)
+        const M4 use = sx <= sy;
+        sx = use ? sx : rx;
+        sy = use ? sy : rz;
+        const M4 fast = (sx >= zero) & (sx <= sy) & (sy <= width);
+        if (_mm_movemask_ps((__m128)fast) != 0xf) break;
+        const V4 q0 = sx * inv, q1 = sy * inv;
+        const M4 lo = __builtin_convertvector(q0, M4), t1 = __builtin_convertvector(q1, M4);
+        const M4 hi = t1 + (__builtin_convertvector(t1, V4) == q1);   // (true lanes are -1)
+        const M4 none = (hi < izero) | (lo > last) | (lo > hi);
+        const M4 tX = none ? izero + 1 : lo, tY = none ? izero : (hi < last ? hi : last);   // pixelSpanToTiles
+        const M4 a = tX < tx0 ? tx0 : tX, b = tx1 < tY ? tx1 : tY;   // std::max(t.x, tx0), std::min(t.y, tx1)
+        for (int e = 0; e < 4; ++e) {
+            rows[k] = {l.id, int16_t(a[e]), int16_t(ty + e), int16_t(b[e]), int16_t(ty + e)};
+            k += a[e] <= b[e];
+        }
+    }
+    return k;
+}
+#endif
+
 size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0, size_t i1, const FrameCtx& f,
                                     uint32_t chunk, Scratch& s)
 {
@@ -1734,7 +1790,7 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
     size_t need = 0;
     for (size_t e = i0; e < i1; ++e) need += refined(dst[e]) ? size_t(dst[e].ty1 - dst[e].ty0 + 1) : 1;
     std::vector<TileRect>& rows = chunkRows[chunk];
-    growTo(rows, need);
+    growTo(rows, need + 4);   // (rowChoice4 stores 4 rows a step, then counts the non-empty ones)
     growTo(s.lnX0, f.grid.tilesY + 4);
     growTo(s.lnX1, f.grid.tilesY + 4);
     float* x0s = s.lnX0.data();
@@ -1766,10 +1822,12 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
 #if defined(__SSE2__)
         const detail::V4 zero = {}, cx = zero + c.x, cy = zero + c.y, cz = zero + c.z, rv = zero + l.radius;
         for (; j < lines; j += 4) {
-            detail::V4 kv, qv, x0, x1;
+            detail::V4 kv, qv, iv, bv, x0, x1;
             std::memcpy(&kv, f.lineK + line0 + j, sizeof kv);
             std::memcpy(&qv, f.lineQ + line0 + j, sizeof qv);
-            detail::lineSpanVec4(cx, cy, cz, rv, kv, qv, f.view.nearZ, f.view.proj[0][0], f.view.proj[2][0],
+            std::memcpy(&iv, f.lineInvQ + line0 + j, sizeof iv);
+            std::memcpy(&bv, f.lineBMin + line0 + j, sizeof bv);
+            detail::lineSpanVec4(cx, cy, cz, rv, kv, qv, iv, bv, f.view.proj[0][0], f.view.proj[2][0],
                                  f.view.viewport.x, x0, x1);
             std::memcpy(x0s + j, &x0, sizeof x0);
             std::memcpy(x1s + j, &x1, sizeof x1);
@@ -1780,10 +1838,13 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
                                                          f.view.nearZ, f.view.proj, f.view.viewport);
             x0s[j] = v.x, x1s[j] = v.y;
         }
-        for (int ty = r.ty0; ty <= r.ty1; ++ty) {
-            const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, [x0s, x1s, line0](uint32_t line) {
-                return glm::vec2(x0s[line - line0], x1s[line - line0]);
-            });
+        auto lineSpan = [x0s, x1s, line0](uint32_t line) { return glm::vec2(x0s[line - line0], x1s[line - line0]); };
+        int ty = r.ty0;
+#if defined(__SSE2__)
+        if (f.tileInv > 0.0f) k = rowChoice4(l, f, x0s, x1s, ty, rows.data(), k);
+#endif
+        for (; ty <= r.ty1; ++ty) {
+            const RowSpan sp = rowSpanWith(l, uint32_t(ty), f, lineSpan);
             if (sp.tx0 <= sp.tx1) rows[k++] = {r.id, int16_t(sp.tx0), int16_t(ty), int16_t(sp.tx1), int16_t(ty)};
         }
     }
@@ -2667,16 +2728,18 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
         f.worldPlanes[i] = w / glm::length(glm::vec3(w));
     }
     if (f.refine) {   // (only rowSpan reads the row boundaries' slopes)
-        growTo(mImpl->lineK, grid.tilesY + 4);
-        growTo(mImpl->lineQ, grid.tilesY + 4);
+        for (auto* v : {&mImpl->lineK, &mImpl->lineQ, &mImpl->lineInvQ, &mImpl->lineBMin}) growTo(*v, grid.tilesY + 4);
         for (uint32_t j = 0; j < grid.tilesY + 4; ++j) {
             const glm::vec2 kq = j <= grid.tilesY ? gpu::tl_screenLineSlope(p, f.view.viewport,
                                                                             float(std::min(j * grid.tileSize, grid.height)))
                                                   : glm::vec2(0.0f, 1.0f);
             mImpl->lineK[j] = kq.x, mImpl->lineQ[j] = kq.y;
+            mImpl->lineInvQ[j] = 1.0f / kq.y, mImpl->lineBMin[j] = f.view.nearZ * kq.y;
         }
         f.lineK = mImpl->lineK.data();
         f.lineQ = mImpl->lineQ.data();
+        f.lineInvQ = mImpl->lineInvQ.data();
+        f.lineBMin = mImpl->lineBMin.data();
     }
     if ((grid.tileSize & (grid.tileSize - 1)) == 0) f.tileInv = 1.0f / float(grid.tileSize);
     f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);

@@ -174,24 +174,23 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
 #if defined(__SSE2__)
 // tl_sphereSpanOnLine (light_bounds.h) for four (light, screen line) pairs at once, operation for
 // operation, so lane k equals the scalar call bit for bit (tested): view-space centres c, radii r,
-// the lines' slopes k and q = sqrt(1 + k^2) (tl_screenLineSlope); nearZ and proj[0][0], proj[2][0],
-// the viewport width as in the scalar call. x0, x1: the span in pixels, (BIG, -BIG) when empty.
+// the lines' slopes k and q = sqrt(1 + k^2) (tl_screenLineSlope) with the scalar call's own
+// per-line terms invQ = 1 / q and bMin = nearZ * q (per frame, not per light: they are off the
+// latency chain), proj[0][0], proj[2][0] and the viewport width as in the scalar call. x0, x1: the span in pixels, (BIG, -BIG) when empty.
 // Every branch of the scalar code becomes a lane mask; lanes a branch skips compute garbage
 // (NaN) that the masks never let through.
 inline V4 vecAbs(V4 v) { return (V4)((M4)v & 0x7fffffff); }
 inline V4 vecSqrtRaw(V4 v) { return (V4)_mm_sqrt_ps((__m128)v); }
-inline void lineSpanVec4(V4 cx, V4 cy, V4 cz, V4 r, V4 k, V4 q, float nearZ, float p00, float p20, float width,
+inline void lineSpanVec4(V4 cx, V4 cy, V4 cz, V4 r, V4 k, V4 q, V4 invQ, V4 bMin, float p00, float p20, float width,
                          V4& x0, V4& x1)
 {
     const V4 zero = {}, big = zero + 1e30f;   // TL_BOUNDS_BIG
     const V4 d0 = -cz;
-    const V4 invQ = (zero + 1.0f) / q;
     const V4 dist = (cy - k * d0) * invQ;
     const M4 in = ~(vecAbs(dist) >= r);
     const V4 rho = vecSqrtRaw(r * r - dist * dist);
     const V4 tc = (k * cy + d0) * invQ;
     // tl_discRatioRange(a0 = c.x, b0 = tc, rho, bMin = nearZ * q): only its x and z matter here.
-    const V4 bMin = nearZ * q;
     V4 rx = big, rz = -big;
     const M4 ok = ~(tc + rho <= bMin);
     const V4 l2 = cx * cx + tc * tc;

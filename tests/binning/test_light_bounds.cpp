@@ -368,7 +368,9 @@ TEST(SphereSoa, LineSpanLanesEqualScalar)
         const V4 cz = {c[0].z, c[1].z, c[2].z, c[3].z}, rv = {r[0], r[1], r[2], r[3]};
         const V4 k = {line[0].x, line[1].x, line[2].x, line[3].x}, q = {line[0].y, line[1].y, line[2].y, line[3].y};
         V4 x0, x1;
-        lineSpanVec4(cx, cy, cz, rv, k, q, nearZ, proj[0][0], proj[2][0], VP.x, x0, x1);
+        const V4 invQ = {1.0f / q[0], 1.0f / q[1], 1.0f / q[2], 1.0f / q[3]};
+        const V4 bMin = {nearZ * q[0], nearZ * q[1], nearZ * q[2], nearZ * q[3]};
+        lineSpanVec4(cx, cy, cz, rv, k, q, invQ, bMin, proj[0][0], proj[2][0], VP.x, x0, x1);
         for (int l = 0; l < 4; ++l) {
             const glm::vec2 ref = gpu::tl_sphereSpanOnLine(c[l], r[l], line[l], nearZ, proj, VP);
             const float got[2] = {x0[l], x1[l]};
