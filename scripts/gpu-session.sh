@@ -28,8 +28,9 @@
 #   E: stage D's first round and the CPU cases (< 170 s)
 #   M: session 14 (< 200 s): 1M atrium lights at r = 0.3 / 0.4 / 0.5 m (tiled-deferred, tiled-gpu,
 #      clustered; depth bounds off / bitmask), Sponza at 256 / 1024 lights x the renderers (the bar)
-#   S: session 16 (< 200 s): Sponza at 256 / 1024 lights x the renderers (the bar) at HEAD, and
-#      tiled-cpu there with each CPU tiler and row refinement on / off (the binning's share of a frame)
+#   S: session 16 (< 270 s): the binning tests and the refined-rows / goal benchmarks on the host's
+#      CPU, Sponza at 256 / 1024 lights x the renderers (the bar) at HEAD, and tiled-cpu there with
+#      each CPU tiler and row refinement on / off (the binning's share of a frame)
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -209,6 +210,9 @@ case "$STAGE" in
       --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
     ;;
   S)
+    timeout 60 gpurun/binning_tests > "$OUT/binning_tests.txt" 2>&1; echo "binning_tests: rc=$?" >> "$OUT/log.txt"
+    timeout 60 gpurun/bench_binning --benchmark_filter='goal/|bin/(landscape|courtyard)/(thesis|fast)/sphere\+rows/drop/S16/L(2000|100000)/(T1/)?real' \
+      --benchmark_min_time=0.2 > "$OUT/bench_binning.txt" 2>&1; echo "bench_binning: rc=$?" >> "$OUT/log.txt"; pack
     sweep 80 sponza assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=256,1024 \
       --sweep-axis renderer=forward,deferred,tiled-cpu,tiled-gpu,tiled-deferred,clustered \
       --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
