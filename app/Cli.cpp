@@ -1,4 +1,5 @@
 #include "Cli.h"
+#include "JsonFile.h"
 
 #include <cstdio>
 #include <fstream>
@@ -11,16 +12,11 @@
 namespace tl {
 
 std::string loadSettingsFile(const std::string& path, Settings& s) {
-    std::ifstream in(path);
-    if (!in) return "cannot open settings file '" + path + "'";
     nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-        return "settings file '" + path + "': JSON syntax error at byte " + std::to_string(e.byte);
-    }
-    if (j.is_object() && j.contains("settings") && j["settings"].is_object()) j = j["settings"];
-    if (std::string e = applyJson(s, j); !e.empty()) return "settings file '" + path + "': " + e;
+    if (std::string e = readJsonFile(path, "settings file", j); !e.empty()) return e;
+    // (a reference, not a copy: copying a deeply nested value would recurse)
+    const nlohmann::json& body = j.is_object() && j.contains("settings") && j["settings"].is_object() ? j["settings"] : j;
+    if (std::string e = applyJson(s, body); !e.empty()) return "settings file '" + path + "': " + e;
     return "";
 }
 

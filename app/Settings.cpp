@@ -1,4 +1,5 @@
 #include "Settings.h"
+#include "JsonFile.h"
 
 #include <algorithm>
 #include <cmath>
@@ -164,9 +165,15 @@ uint64_t tileListBytes(const Settings& s) {
     return tiles * (uint64_t(s.tileDepth) + 1) * 4;
 }
 
-std::string validate(const Settings& s) {
+std::string validateFields(const Settings& s) {
     for (const SettingsField& f : settingsFields())
         if (std::string e = checkField(s, f); !e.empty()) return e;
+    if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8) return "msaa: " + std::to_string(s.msaa) + " is not one of 1, 2, 4, 8";
+    return "";
+}
+
+std::string validate(const Settings& s) {
+    if (std::string e = validateFields(s); !e.empty()) return e;
     if (uint64_t need = tileListBytes(s); s.renderer == "clustered" && need > uint64_t(s.tileMemoryBudgetMb) << 20) {
         return "cluster_slices: " + std::to_string(s.clusterSlices) + " slices x " + std::to_string(uint64_t((s.width + s.tileSize - 1) / s.tileSize) * uint64_t((s.height + s.tileSize - 1) / s.tileSize)) +
                " tiles need " + std::to_string((need + (1 << 20) - 1) >> 20) + " MiB of cluster headers, over the budget of " +
@@ -177,7 +184,6 @@ std::string validate(const Settings& s) {
                std::to_string((need + (1 << 20) - 1) >> 20) + " MiB of tile lists, over the budget of " +
                std::to_string(s.tileMemoryBudgetMb) + " MiB (raise --tile-memory-budget-mb, lower the depth, or use --overflow unbounded)";
     }
-    if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8) return "msaa: " + std::to_string(s.msaa) + " is not one of 1, 2, 4, 8";
     return "";
 }
 
@@ -188,20 +194,20 @@ std::string setFromJson(Settings& s, const std::string& key, const nlohmann::jso
     std::string err = std::visit([&](auto m) -> std::string {
         using T = std::decay_t<decltype(copy.*m)>;
         if constexpr (std::is_same_v<T, std::string>) {
-            if (!v.is_string()) return key + ": expected a string, got " + v.dump();
+            if (!v.is_string()) return key + ": expected a string, got " + jsonBrief(v);
             copy.*m = v.get<std::string>();
         } else if constexpr (std::is_same_v<T, bool>) {
             if (v.is_boolean()) copy.*m = v.get<bool>();
             else if (v.is_number_integer() && (v.get<long long>() == 0 || v.get<long long>() == 1)) copy.*m = v.get<long long>() == 1;
-            else return key + ": expected true or false, got " + v.dump();
+            else return key + ": expected true or false, got " + jsonBrief(v);
         } else if constexpr (std::is_same_v<T, int>) {
-            if (!v.is_number()) return key + ": expected an integer, got " + v.dump();
+            if (!v.is_number()) return key + ": expected an integer, got " + jsonBrief(v);
             double d = v.get<double>();
-            if (d != std::floor(d)) return key + ": expected an integer, got " + v.dump();
-            if (d < f->min || d > f->max) return key + ": " + v.dump() + " is out of range [" + numStr(f->min) + ", " + numStr(f->max) + "]";
+            if (d != std::floor(d)) return key + ": expected an integer, got " + jsonBrief(v);
+            if (d < f->min || d > f->max) return key + ": " + jsonBrief(v) + " is out of range [" + numStr(f->min) + ", " + numStr(f->max) + "]";
             copy.*m = int(d);
         } else {
-            if (!v.is_number()) return key + ": expected a number, got " + v.dump();
+            if (!v.is_number()) return key + ": expected a number, got " + jsonBrief(v);
             copy.*m = v.get<float>();
         }
         return "";

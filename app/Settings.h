@@ -82,8 +82,11 @@ std::string cliFlag(const SettingsField& f);   // "--tile-size"
 // the 3D texture layout's count layer); 0 for unbounded lists (they grow with the refs).
 uint64_t tileListBytes(const Settings& s);
 
-// Checks every field against its range/choices; returns "" or a message naming the key,
-// the value and what is allowed.
+// Every field in its range / choices and the MSAA count, without the tile-memory budget: what one
+// sweep axis value or a sweep's base can be checked for on its own (the budget depends on the
+// grid point). Returns "" or a message naming the key, the value and what is allowed.
+std::string validateFields(const Settings& s);
+// validateFields, then the tile-memory budget of the lists these settings need.
 std::string validate(const Settings& s);
 // Sets one field from a JSON value (type-checked and validated). Returns "" or an error.
 std::string setFromJson(Settings& s, const std::string& key, const nlohmann::json& v);

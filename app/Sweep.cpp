@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "Cli.h"
+#include "JsonFile.h"
 #include "GlContext.h"
 #include "Lab.h"
 
@@ -37,7 +38,9 @@ using Clock = std::chrono::steady_clock;
 const char* const TOP_KEYS[] = {"description", "base", "axes", "warmup_frames", "frames", "error"};
 
 // Values are scalars; the settings API takes the unordered json type.
-nlohmann::json plain(const OJson& v) { return nlohmann::json::parse(v.dump()); }
+// (Structured values are never valid settings: they become an empty object, so the settings API
+// refuses them by type without v.dump() recursing into a deeply nested one.)
+nlohmann::json plain(const OJson& v) { return v.is_structured() ? nlohmann::json::object() : nlohmann::json::parse(v.dump()); }
 
 bool isBuiltinScene(const std::string& s) { return s == "atrium" || s == "landscape" || s == "grass"; }
 
@@ -57,10 +60,10 @@ std::string readCount(const OJson& j, const char* key, int minValue, int& out) {
     if (!j.contains(key)) return "";
     const OJson& v = j[key];
     if (!v.is_number() || v.get<double>() != std::floor(v.get<double>()))
-        return std::string(key) + ": expected an integer, got " + v.dump();
+        return std::string(key) + ": expected an integer, got " + jsonBrief(v);
     double d = v.get<double>();
     if (d < minValue || d > 100000000)
-        return std::string(key) + ": " + v.dump() + " is out of range [" + std::to_string(minValue) + ", 100000000]";
+        return std::string(key) + ": " + jsonBrief(v) + " is out of range [" + std::to_string(minValue) + ", 100000000]";
     out = int(d);
     return "";
 }
@@ -226,11 +229,7 @@ std::string parseSweep(const std::string& text, const std::string& name, const S
                        bool checkScenes) {
     auto fail = [&](const std::string& m) { return "sweep file '" + name + "': " + m; };
     OJson j;
-    try {
-        j = OJson::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        return fail("JSON syntax error at byte " + std::to_string(e.byte));
-    }
+    if (std::string e = parseJsonText(text, j); !e.empty()) return fail(e);
     if (!j.is_object()) return fail("expected a JSON object {\"base\": {...}, \"axes\": {\"key\": [values]}, ...}");
     for (auto it = j.begin(); it != j.end(); ++it) {
         bool known = false;
@@ -242,42 +241,48 @@ std::string parseSweep(const std::string& text, const std::string& name, const S
         }
     }
     SweepSpec s;
-    s.source = j;
     s.base = start;
     if (j.contains("description")) {
-        if (!j["description"].is_string()) return fail("description: expected a string, got " + j["description"].dump());
+        if (!j["description"].is_string()) return fail("description: expected a string, got " + jsonBrief(j["description"]));
         s.description = j["description"].get<std::string>();
     }
     if (j.contains("base")) {
         const OJson& b = j["base"];
-        if (!b.is_object()) return fail("base: expected an object of settings key: value, got " + b.dump());
-        for (auto it = b.begin(); it != b.end(); ++it)
+        if (!b.is_object()) return fail("base: expected an object of settings key: value, got " + jsonBrief(b));
+        for (auto it = b.begin(); it != b.end(); ++it) {
+            if (it.key() == "frames") return fail("base.frames: a sweep measures the top-level \"frames\" per point");
+            if (it.value().is_structured())
+                return fail("base." + it.key() + ": expected a single value, got " + jsonBrief(it.value()));
             if (std::string e = setFromJson(s.base, it.key(), plain(it.value())); !e.empty()) return fail("base: " + e);
-        if (std::string e = validate(s.base); !e.empty()) return fail("base: " + e);
+        }
+        if (std::string e = validateFields(s.base); !e.empty()) return fail("base: " + e);
     }
     if (std::string e = readCount(j, "warmup_frames", 0, s.warmupFrames); !e.empty()) return fail(e);
     if (std::string e = readCount(j, "frames", 1, s.frames); !e.empty()) return fail(e);
     if (j.contains("error")) {
         const OJson& v = j["error"];
-        if (!v.is_boolean()) return fail("error: expected true or false, got " + v.dump());
+        if (!v.is_boolean()) return fail("error: expected true or false, got " + jsonBrief(v));
         s.error = v.get<bool>();
     }
     if (!j.contains("axes")) return fail("missing key 'axes' (an object of settings key: [values, ...])");
     const OJson& axes = j["axes"];
-    if (!axes.is_object()) return fail("axes: expected an object of settings key: [values, ...], got " + axes.dump());
+    if (!axes.is_object()) return fail("axes: expected an object of settings key: [values, ...], got " + jsonBrief(axes));
     if (axes.empty()) return fail("axes: empty (name at least one settings key with a list of values)");
     for (auto it = axes.begin(); it != axes.end(); ++it) {
         const std::string& key = it.key();
         const std::string where = "axes." + key;
         if (!findField(key)) return fail("axes: unknown settings key '" + key + "'");
-        if (!it.value().is_array()) return fail(where + ": expected an array of values, got " + it.value().dump());
+        if (key == "frames") return fail("axes.frames: a sweep measures the top-level \"frames\" per point (not an axis)");
+        if (!it.value().is_array()) return fail(where + ": expected an array of values, got " + jsonBrief(it.value()));
         if (it.value().empty()) return fail(where + ": empty array (give at least one value)");
         SweepAxis axis{key, {}};
         for (size_t i = 0; i < it.value().size(); ++i) {
+            if (it.value()[i].is_structured())
+                return fail(where + "[" + std::to_string(i) + "]: expected a single value, got " + jsonBrief(it.value()[i]));
             nlohmann::json v = plain(it.value()[i]);
             Settings c = s.base;
             std::string e = setFromJson(c, key, v);
-            if (e.empty()) e = validate(c);
+            if (e.empty()) e = validateFields(c);   // (the budget: per point, expandGrid)
             if (!e.empty()) return fail(where + "[" + std::to_string(i) + "]: " + e);
             if (key == "scene" && checkScenes)
                 if (std::string se = checkScene(c.scene); !se.empty()) return fail(where + "[" + std::to_string(i) + "]: " + se);
@@ -289,6 +294,7 @@ std::string parseSweep(const std::string& text, const std::string& name, const S
         if (std::string se = checkScene(s.base.scene); !se.empty()) return fail("base: " + se);
     if (uint64_t n = gridSize(s); n > kMaxGridPoints)
         return fail("the grid has " + std::to_string(n) + " configurations (at most " + std::to_string(kMaxGridPoints) + ")");
+    s.source = std::move(j);   // (only now: a copy of a deeply nested value, refused above, would recurse)
     out = std::move(s);
     return "";
 }
@@ -300,6 +306,7 @@ std::string overrideAxis(SweepSpec& spec, const std::string& arg) {
     SweepAxis* axis = nullptr;
     for (SweepAxis& a : spec.axes) if (a.key == key) axis = &a;
     if (!findField(key)) return "--sweep-axis: unknown settings key '" + key + "'";
+    if (key == "frames") return "--sweep-axis frames: a sweep's measured frames are --sweep-frames WARMUP,FRAMES";
     if (!axis) {   // not an axis of the file: becomes one (the last, so it varies fastest)
         spec.axes.push_back(SweepAxis{key, {}});
         axis = &spec.axes.back();
@@ -309,7 +316,7 @@ std::string overrideAxis(SweepSpec& spec, const std::string& arg) {
     for (std::string v; std::getline(ss, v, ',');) {
         Settings c = spec.base;
         std::string e = setFromString(c, key, v);
-        if (e.empty()) e = validate(c);
+        if (e.empty()) e = validateFields(c);
         if (!e.empty()) return "--sweep-axis " + key + ": " + e;
         if (key == "scene")
             if (std::string se = checkScene(c.scene); !se.empty()) return "--sweep-axis " + key + ": " + se;
@@ -346,6 +353,8 @@ std::string checkSweepScenes(const SweepSpec& spec) {
 std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out, bool checkScenes) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) return "sweep file '" + path + "' is a directory";
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        return "sweep file '" + path + "' is not a regular file";
     std::ifstream in(path);
     if (!in) return "cannot open sweep file '" + path + "': " + std::strerror(errno ? errno : ENOENT);
     std::stringstream ss;
