@@ -82,8 +82,19 @@ std::string makeParentDirs(const std::string& path) {
 std::string writePng(const std::string& path, int w, int h, const std::vector<uint8_t>& rgba) {
     if (w <= 0 || h <= 0 || rgba.size() < size_t(w) * h * 4) return "cannot write '" + path + "': empty image";
     if (std::string e = makeParentDirs(path); !e.empty()) return e;
+    // Encoded in memory, then written and checked like every other output (stbi_write_png does
+    // not check its fwrite: a full disk gave exit 0 and a truncated file).
+    std::string png;
+    auto append = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size)); };
+    if (!stbi_write_png_to_func(append, &png, w, h, 4, rgba.data(), w * 4)) return "cannot write '" + path + "': PNG encoding failed";
     errno = 0;
-    if (!stbi_write_png(path.c_str(), w, h, 4, rgba.data(), w * 4)) return sysErr(path);
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) return sysErr(path);
+    out.write(png.data(), std::streamsize(png.size()));
+    out.flush();
+    if (!out) return sysErr(path);
+    out.close();
+    if (out.fail()) return sysErr(path);
     return "";
 }
 

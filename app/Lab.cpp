@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include <epoxy/gl.h>
+
 #include "GltfLoader.h"
 #include "ProceduralScenes.h"
 #include "CpuBinner.h"
@@ -36,10 +38,33 @@ std::string Lab::loadScene(const Settings& s) {
     return "";
 }
 
+namespace {
+// What this GL implementation can allocate, checked before anything is made (otherwise the render
+// targets come out incomplete): the MSAA count of the multisampled float colour / depth textures
+// every renderer uses, and the texture size.
+std::string checkGpuLimits(const Settings& s) {
+    GLint color = 0, depth = 0, samples = 0, size = 0;
+    glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &color);
+    glGetIntegerv(GL_MAX_DEPTH_TEXTURE_SAMPLES, &depth);
+    glGetIntegerv(GL_MAX_SAMPLES, &samples);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &size);
+    const int maxMsaa = std::min({color, depth, samples});
+    if (s.msaa > 1 && maxMsaa > 0 && s.msaa > maxMsaa)
+        return "msaa: " + std::to_string(s.msaa) + " samples, but this GL implementation supports at most " +
+               std::to_string(maxMsaa) + " (GL_MAX_COLOR_TEXTURE_SAMPLES " + std::to_string(color) +
+               ", GL_MAX_DEPTH_TEXTURE_SAMPLES " + std::to_string(depth) + ", GL_MAX_SAMPLES " + std::to_string(samples) + ")";
+    if (size > 0 && (s.width > size || s.height > size))
+        return "width x height: " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+               " is over this GL implementation's largest texture (GL_MAX_TEXTURE_SIZE " + std::to_string(size) + ")";
+    return "";
+}
+}  // namespace
+
 std::string Lab::apply(const Settings& in) {
     // Out-of-range values and structures over the memory budget are refused as a whole:
     // the window keeps running with the previous settings.
     if (std::string e = validate(in); !e.empty()) return e;
+    if (std::string e = checkGpuLimits(in); !e.empty()) return e;
     Settings s = in;
     std::string err;
     const Settings old = mSettings;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <numeric>
@@ -18,6 +19,12 @@ namespace tl {
 namespace {
 
 constexpr int MAX_NODE_DEPTH = 256;
+// Node visits / mesh instances the hierarchy may expand to: a node listed twice as a child at
+// every level doubles them (30 levels: 2^30 instances of one mesh in a 1.5 KB file).
+constexpr size_t MAX_NODE_VISITS = size_t(1) << 22, MAX_MESH_INSTANCES = size_t(1) << 20;
+// Largest scene extent accepted (model units): past it a stray vertex or transform is far more
+// likely than a scene (1e30 framed the camera on nothing: a black image).
+constexpr float MAX_SCENE_EXTENT = 1e9f;
 
 std::string str(uint64_t v) { return std::to_string(v); }
 
@@ -313,6 +320,9 @@ public:
         std::vector<Vertex> verts(pos->count);
         for (size_t i = 0; i < verts.size(); ++i) {
             verts[i].position = glm::vec3(readElement(*pos, i));
+            if (!std::isfinite(verts[i].position.x) || !std::isfinite(verts[i].position.y) || !std::isfinite(verts[i].position.z))
+                return makeError(what + ": POSITION element " + str(i) + " is not finite (" + std::to_string(verts[i].position.x) +
+                                 ", " + std::to_string(verts[i].position.y) + ", " + std::to_string(verts[i].position.z) + ")");
             if (nrm.count) verts[i].normal = glm::vec3(readElement(nrm, i));
             if (uv.count) verts[i].uv = glm::vec2(readElement(uv, i));
             if (tan.count) verts[i].tangent = readElement(tan, i);
@@ -389,6 +399,7 @@ private:
 struct MeshUse {
     std::vector<int> order;                       // mesh indices in order of first use
     std::map<int, std::vector<glm::mat4>> transforms;
+    size_t visits = 0, instances = 0;
 };
 
 Result<bool> visitNode(const tinygltf::Model& m, int node, const glm::mat4& parent, std::vector<char>& onPath,
@@ -398,9 +409,19 @@ Result<bool> visitNode(const tinygltf::Model& m, int node, const glm::mat4& pare
     if (onPath[size_t(node)] || depth > MAX_NODE_DEPTH)
         return makeError("the node hierarchy has a cycle or is deeper than " + std::to_string(MAX_NODE_DEPTH) +
                          " (at node " + std::to_string(node) + ")");
+    if (++use.visits > MAX_NODE_VISITS)
+        return makeError("the node hierarchy expands to more than " + str(MAX_NODE_VISITS) +
+                         " node visits (nodes listed as children of several parents, at node " + std::to_string(node) + ")");
     const tinygltf::Node& n = m.nodes[size_t(node)];
     glm::mat4 world = parent * nodeMatrix(n);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(world[c][r]))
+                return makeError("node " + std::to_string(node) + ": its world transform is not finite (its matrix, TRS or a parent's overflows)");
     if (n.mesh >= 0) {
+        if (++use.instances > MAX_MESH_INSTANCES)
+            return makeError("the node hierarchy places more than " + str(MAX_MESH_INSTANCES) +
+                             " mesh instances (at node " + std::to_string(node) + ")");
         if (size_t(n.mesh) >= m.meshes.size())
             return makeError("node " + std::to_string(node) + " uses mesh " + std::to_string(n.mesh) +
                              ", but the file has " + str(m.meshes.size()));
@@ -477,6 +498,15 @@ Result<SceneData> convertGltfModel(const tinygltf::Model& model) {
         scene.materials.pop_back();  // only skipped primitives wanted it (it is the last material)
     if (scene.batches.empty()) return makeError("no triangles to draw (no mesh with TRIANGLES primitives in the scene)");
     computeSceneBounds(scene);
+    const glm::vec3 size = scene.bounds.size();
+    const float extent = std::max({size.x, size.y, size.z});
+    auto num = [](float v) { char b[32]; std::snprintf(b, sizeof b, "%g", double(v)); return std::string(b); };
+    if (!std::isfinite(extent) || extent > MAX_SCENE_EXTENT)
+        return makeError("the scene is " + num(extent) + " units across (x " + num(scene.bounds.min.x) + " .. " +
+                         num(scene.bounds.max.x) + "): a vertex or node transform is out of range (at most " +
+                         num(MAX_SCENE_EXTENT) + ")");
+    if (!(extent > 0.0f))
+        return makeError("the scene has no extent (every vertex at one point: a zero scale?)");
     return scene;
 }
 

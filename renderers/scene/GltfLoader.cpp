@@ -143,6 +143,23 @@ bool checkedImageLoader(tinygltf::Image* image, const int index, std::string* er
     return tinygltf::LoadImageData(image, index, err, warn, reqW, reqH, bytes, size, nullptr);
 }
 
+// Buffer and image files through tinygltf: only regular files are read (a folder's size read as
+// a file's made tinygltf allocate ~2^63 bytes: bad_alloc; a FIFO blocked forever).
+bool regularFileReader(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (err) *err += "'" + path + "' is not a regular file (" + (S_ISDIR(st.st_mode) ? "a folder" : "a device, FIFO or socket") + ")\n";
+        return false;
+    }
+    return tinygltf::ReadWholeFile(out, err, path, user);
+}
+
+// (tinygltf's own FileExists opens the file: on a FIFO that blocks until a writer comes)
+bool statFileExists(const std::string& path, void*) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0;
+}
+
 // Rewrites tinygltf's messages into ours where we recognise them.
 std::string explainTinyGltf(const std::string& err) {
     std::string line = oneLine(err);
@@ -216,6 +233,7 @@ Result<tinygltf::Model> parse(const std::string& path, const std::vector<uint8_t
         if (std::string problem = checkGlb(bytes); !problem.empty()) return fileError(path, problem);
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&checkedImageLoader, nullptr);
+    loader.SetFsCallbacks({&statFileExists, &tinygltf::ExpandFilePath, &regularFileReader, &tinygltf::WriteWholeFile, nullptr});
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;

@@ -48,6 +48,14 @@ python3 -c "import sys; open(sys.argv[1],'w').write('{\"base\": {}, \"axes\": {\
 expect 2 "nested deeper than 64 levels" --sweep "$tmp/deep-sweep.json" --out "$tmp/d.csv"
 echo x > "$tmp/file"
 expect 2 "cannot" --scene atrium --lights 4 --width 32 --height 32 --screenshot "$tmp/file/a.png"
+# a full disk (stbi_write_png does not check its writes; the PNG is written and checked by us)
+[ -w /dev/full ] && expect 2 "No space left on device" --scene atrium --lights 4 --width 32 --height 32 --frames 1 --screenshot /dev/full
+# an MSAA count the GL implementation cannot allocate is refused up front, naming its limit
+# (llvmpipe allows 4; where the implementation allows 8 the run simply succeeds)
+err=$("$BIN" --headless --scene atrium --lights 4 --width 32 --height 32 --frames 1 --msaa 8 2>&1 >/dev/null); rc=$?
+if [ "$rc" = 2 ] && grep -q "GL_MAX_COLOR_TEXTURE_SAMPLES" <<<"$err"; then echo "ok: --msaa 8 refused: $(tail -1 <<<"$err")"
+elif [ "$rc" = 0 ]; then echo "ok: --msaa 8 supported here"
+else echo "FAIL: --msaa 8 -> rc=$rc: $err"; fail=1; fi
 # a missing output folder is made
 expect 0 "" --scene atrium --lights 4 --width 32 --height 32 --frames 1 --screenshot "$tmp/new/dir/a.png" --timings "$tmp/new/t.csv"
 [ -f "$tmp/new/dir/a.png" ] && [ -f "$tmp/new/t.csv" ] || { echo "FAIL: output folders not made"; fail=1; }

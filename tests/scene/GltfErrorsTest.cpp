@@ -7,6 +7,8 @@
 #include <stb/stb_image_write.h>
 
 #include "GltfLoader.h"
+#include <limits>
+
 #include "GltfTestUtil.h"
 
 namespace {
@@ -118,6 +120,38 @@ TEST(GltfErrors, NodeCycle) {
     o.nodes = R"([{"children":[1]},{"children":[0],"mesh":0}])";
     o.sceneNodes = "[0]";
     expectError(errorOf(o, "cycle.gltf"), {"cycle"});
+}
+
+TEST(GltfErrors, HierarchyExpandingToMillionsOfInstances) {
+    // Each node lists the next twice: 2^30 instances of one quad from 31 nodes.
+    QuadOptions o;
+    o.nodes = "[";
+    for (int i = 0; i < 30; ++i) o.nodes += "{\"children\":[" + std::to_string(i + 1) + "," + std::to_string(i + 1) + "]},";
+    o.nodes += "{\"mesh\":0}]";
+    o.sceneNodes = "[0]";
+    expectError(errorOf(o, "doubling.gltf"), {"more than", "instances"});
+}
+
+TEST(GltfErrors, NonFiniteOrOutOfRangeGeometry) {
+    // A node transform that overflows, a scale that puts the quad 1e30 across, a zero scale.
+    QuadOptions o;
+    o.sceneNodes = "[0]";
+    o.nodes = R"([{"mesh":0,"matrix":[1e308,0,0,0, 0,1e308,0,0, 0,0,1e308,0, 0,0,0,1]},{"mesh":0}])";
+    o.sceneNodes = "[0]";
+    expectError(errorOf(o, "bigmatrix.gltf"), {"node 0", "not finite"});
+    o.nodes = R"([{"mesh":0,"scale":[1e30,1e30,1e30]}])";
+    expectError(errorOf(o, "scale1e30.gltf"), {"units across", "out of range"});
+    o.nodes = R"([{"mesh":0,"scale":[0,0,0]}])";
+    expectError(errorOf(o, "zeroscale.gltf"), {"no extent"});
+    // A vertex at infinity, and one that is NaN (the quad's triangles would vanish: a black image).
+    for (float bad : {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+        std::vector<uint8_t> b = quadBuffer();
+        std::memcpy(b.data() + 4, &bad, 4);   // vertex 0's y
+        writeFile("badpos.bin", b);
+        QuadOptions q;
+        q.bufferUri = "badpos.bin";
+        expectError(errorOf(q, "badpos.gltf"), {"POSITION element 0 is not finite"});
+    }
 }
 
 TEST(GltfErrors, GarbageNeverCrashes) {
