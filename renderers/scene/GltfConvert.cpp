@@ -458,6 +458,11 @@ std::vector<int> rootNodes(const tinygltf::Model& m) {
 }  // namespace
 
 Result<SceneData> convertGltfModel(const tinygltf::Model& model) {
+    // A required extension changes what the data means (Draco-compressed buffers, quantized or
+    // transformed attributes); the spec says a loader that lacks it must not load the file.
+    if (!model.extensionsRequired.empty())
+        return makeError("the file requires the glTF extension '" + model.extensionsRequired.front() +
+                         "' (extensionsRequired), which tilelab does not implement");
     SceneData scene;
     MaterialConverter materials(model, scene);
     if (Result<bool> r = materials.convertAll(); !r) return makeError(r.error());

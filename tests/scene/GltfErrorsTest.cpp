@@ -154,6 +154,12 @@ TEST(GltfErrors, NonFiniteOrOutOfRangeGeometry) {
     }
 }
 
+TEST(GltfErrors, RequiredExtensionRefused) {
+    std::string json = quadJson({});
+    json.insert(json.rfind('}'), R"(,"extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"])");
+    expectError(writeFile("draco.gltf", json), {"requires the glTF extension 'KHR_draco_mesh_compression'"});
+}
+
 TEST(GltfErrors, GarbageNeverCrashes) {
     // Flip bytes all over a valid .glb; every result must be a clean success or a clean error.
     QuadOptions o;
