@@ -44,6 +44,17 @@ int runHeadless(const CliResult& cli) {
             std::fprintf(stderr, "tilelab: shader build failed:\n%s", e.c_str());
             return 4;
         }
+        // Dumps a renderer cannot write are refused before the frames, not after them.
+        const RendererTiling tiling = rendererTiling(lab.settings().renderer);
+        if (!cli.run.dumpTiles.empty() && !((tiling.tiles && !tiling.clusters) || lab.settings().renderer == "tiled-deferred")) {
+            std::fprintf(stderr, "tilelab: --dump-tiles: renderer '%s' builds no tile lists\n", lab.settings().renderer.c_str());
+            return 2;
+        }
+        if (!cli.run.dumpClusters.empty() && !tiling.clusters) {
+            std::fprintf(stderr, "tilelab: --dump-clusters: renderer '%s' builds no cluster lists (use --renderer clustered)\n",
+                         lab.settings().renderer.c_str());
+            return 2;
+        }
         int frames = std::max(1, cli.settings.frames);
         for (int i = 0; i < frames; ++i) lab.frame(1.0 / 60.0);   // fixed step: same frames every run
         if (std::string e = writeOutputs(lab, cli.run); !e.empty()) {

@@ -56,6 +56,9 @@ err=$("$BIN" --headless --scene atrium --lights 4 --width 32 --height 32 --frame
 if [ "$rc" = 2 ] && grep -q "GL_MAX_COLOR_TEXTURE_SAMPLES" <<<"$err"; then echo "ok: --msaa 8 refused: $(tail -1 <<<"$err")"
 elif [ "$rc" = 0 ]; then echo "ok: --msaa 8 supported here"
 else echo "FAIL: --msaa 8 -> rc=$rc: $err"; fail=1; fi
+# a dump the renderer cannot write is refused before the frames
+expect 2 "renderer 'forward' builds no tile lists" --renderer forward --lights 4 --width 32 --height 32 --frames 1 --dump-tiles "$tmp/d.json"
+expect 2 "builds no cluster lists" --renderer tiled-gpu --lights 4 --width 32 --height 32 --frames 1 --dump-clusters "$tmp/c.json"
 # a missing output folder is made
 expect 0 "" --scene atrium --lights 4 --width 32 --height 32 --frames 1 --screenshot "$tmp/new/dir/a.png" --timings "$tmp/new/t.csv"
 [ -f "$tmp/new/dir/a.png" ] && [ -f "$tmp/new/t.csv" ] || { echo "FAIL: output folders not made"; fail=1; }
