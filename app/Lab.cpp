@@ -5,10 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include <epoxy/gl.h>
 
 #include "GltfLoader.h"
+#include "ShaderLoader.h"
 #include "ProceduralScenes.h"
 #include "CpuBinner.h"
 #include "gpu_shared.h"
@@ -287,7 +289,26 @@ void Lab::finishTimings() {
 }
 
 std::string Lab::shaderErrors() const {
-    return mRenderer->shaderErrors() + mTargets.tonemapProgram().lastError();
+    const std::string all = mRenderer->shaderErrors() + mTargets.tonemapProgram().lastError();
+    if (all.empty()) return all;
+    // One line per problem (programs share files: a missing scene.vert fails a dozen of them),
+    // and a shader folder that is not there said once.
+    std::string out;
+    std::error_code ec;
+    if (const auto root = gl::shaderRoot(); !std::filesystem::is_directory(root, ec))
+        out = "the shader folder '" + root.string() + "' does not exist (set TILELAB_SHADER_DIR, or run from the build)\n";
+    std::vector<std::string> seen;
+    size_t at = 0;
+    while (at < all.size()) {
+        size_t nl = all.find('\n', at);
+        if (nl == std::string::npos) nl = all.size();
+        std::string line = all.substr(at, nl - at);
+        at = nl + 1;
+        if (line.empty() || std::find(seen.begin(), seen.end(), line) != seen.end()) continue;
+        seen.push_back(line);
+        out += line + "\n";
+    }
+    return out;
 }
 
 std::string Lab::reloadShaders(bool force) {

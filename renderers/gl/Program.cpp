@@ -82,7 +82,7 @@ bool Program::build() {
     // Remember the files even on failure so fixing the file triggers a rebuild.
     if (!files.empty()) { mFiles = files; mStamps = stamps; }
     if (!err.empty()) {
-        mError = err;
+        mError = err.back() == '\n' ? err : err + "\n";   // (renderers join their programs' errors)
         std::fprintf(stderr, "[shader] %s: %s%s", mName.c_str(), err.c_str(), err.back() == '\n' ? "" : "\n");
         if (mFiles.empty())
             for (const StageFile& sf : mStages) { mFiles.push_back(shaderRoot() / sf.file); mStamps.push_back({}); }

@@ -42,6 +42,7 @@ struct Expander {
         return -1;
     }
 
+    std::string includeText;   // the #include's path as written (for its error)
     bool expand(const fs::path& file, std::string& out, const fs::path& includedFrom, int fromLine) {
         fs::path canon = fs::weakly_canonical(file);
         for (const fs::path& s : stack)
@@ -51,7 +52,7 @@ struct Expander {
         if (!readFile(canon, text)) {
             error = includedFrom.empty() ? "cannot read shader '" + file.string() + "'"
                                          : includedFrom.string() + ":" + std::to_string(fromLine) +
-                                               ": cannot find #include '" + file.filename().string() + "'";
+                                               ": cannot find #include '" + includeText + "'";
             return false;
         }
         int idx = int(src.files.size());
@@ -71,6 +72,7 @@ struct Expander {
             std::smatch m;
             if (line.find("#include") != std::string::npos && std::regex_search(line, m, inc)) {
                 fs::path rel = m[1].str();
+                includeText = m[1].str();
                 fs::path cand = canon.parent_path() / rel;
                 if (!fs::exists(cand)) cand = shaderRoot() / rel;
                 if (!fs::exists(cand)) cand = shaderRoot() / "shared" / rel;
