@@ -55,9 +55,12 @@ void RenderTargets::ensure(int w, int h, int samples) {
     mLdrFbo = gl::makeFramebuffer("ldr FBO");
     glNamedFramebufferTexture(mLdrFbo.id(), GL_COLOR_ATTACHMENT0, mLdrColor.id(), 0);
     for (GLuint fbo : {mHdrFbo.id(), mResolvedFbo.id(), mLdrFbo.id()})
-        if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-            throw std::runtime_error("incomplete framebuffer (" + std::to_string(w) + "x" + std::to_string(h) + ", " +
-                                     std::to_string(samples) + " samples)");
+        if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+            const bool oom = glGetError() == GL_OUT_OF_MEMORY;
+            throw std::runtime_error("cannot create the render targets (" + std::to_string(w) + "x" + std::to_string(h) + ", " +
+                                     std::to_string(samples) + " samples): the framebuffer is incomplete" +
+                                     (oom ? " (GL_OUT_OF_MEMORY: lower the resolution or the MSAA)" : ""));
+        }
 }
 
 void RenderTargets::resolveAndTonemap(float exposure) {
