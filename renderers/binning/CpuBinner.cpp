@@ -209,8 +209,8 @@ struct FrameCtx {
     bool refine = false;   // refineRows && method == Sphere
     uint32_t depth = 1;
     std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
-    // refine: tl_screenLineSlope (k, q) of row boundary j (y = min(jS, H)), as two arrays (4-line
-    // vector loads), 3 padding lines past the last (k 0, q 1)
+    // refine: tl_screenLineSlope (k, q) of row boundary j (y = min(jS, H)), as arrays (4- / 8-line
+    // vector loads), 7 padding lines past the last (k 0, q 1)
     const float* lineK = nullptr;
     const float* lineQ = nullptr;
     const float* lineInvQ = nullptr;   // 1 / q and nearZ * q, as tl_sphereSpanOnLine computes them
@@ -1727,6 +1727,29 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 // spans are rowSpan's, from the thesis loop's own record of the light, with the spans on the rows'
 // boundary lines (tl_sphereSpanOnLine) computed four lines at a time beforehand
 // (lineSpanVec4: the same values), so both variants list the same tiles.
+#if defined(TL_SPHERE_AVX512)
+// A refined light's spans on its boundary lines line0 .. line0 + lines - 1, eight per AVX2 step
+// (lineSpanVec8; past the last line: f's padding lines, results unused). Returns the lines done.
+__attribute__((target("avx2"))) uint32_t lineSpans8(const FrameCtx& f, glm::vec3 c, float r, uint32_t line0, uint32_t lines,
+                                                    float* x0s, float* x1s)
+{
+    using detail::V8;
+    const V8 zero = {}, cx = zero + c.x, cy = zero + c.y, cz = zero + c.z, rv = zero + r;
+    uint32_t j = 0;
+    for (; j < lines; j += 8) {
+        V8 kv, qv, iv, bv, x0, x1;
+        std::memcpy(&kv, f.lineK + line0 + j, sizeof kv);
+        std::memcpy(&qv, f.lineQ + line0 + j, sizeof qv);
+        std::memcpy(&iv, f.lineInvQ + line0 + j, sizeof iv);
+        std::memcpy(&bv, f.lineBMin + line0 + j, sizeof bv);
+        detail::lineSpanVec8(cx, cy, cz, rv, kv, qv, iv, bv, f.view.proj[0][0], f.view.proj[2][0], f.view.viewport.x, x0, x1);
+        std::memcpy(x0s + j, &x0, sizeof x0);
+        std::memcpy(x1s + j, &x1, sizeof x1);
+    }
+    return j;
+}
+#endif
+
 #if defined(__SSE2__)
 // rowSpanWith for a refined light's rows ty, ty + 1, ... four per step, from its spans on the
 // boundary lines (x0s / x1s[line - ty0]): each lane the scalar function's comparisons, selections
@@ -1791,8 +1814,11 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
     for (size_t e = i0; e < i1; ++e) need += refined(dst[e]) ? size_t(dst[e].ty1 - dst[e].ty0 + 1) : 1;
     std::vector<TileRect>& rows = chunkRows[chunk];
     growTo(rows, need + 4);   // (rowChoice4 stores 4 rows a step, then counts the non-empty ones)
-    growTo(s.lnX0, f.grid.tilesY + 4);
-    growTo(s.lnX1, f.grid.tilesY + 4);
+    growTo(s.lnX0, f.grid.tilesY + 8);
+    growTo(s.lnX1, f.grid.tilesY + 8);
+#if defined(TL_SPHERE_AVX512)
+    const bool lines8 = avx2Enabled();
+#endif
     float* x0s = s.lnX0.data();
     float* x1s = s.lnX1.data();
     size_t k = 0;
@@ -1819,6 +1845,9 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
         // padding lines of f.lineK / f.lineQ, results unused).
         const uint32_t line0 = uint32_t(r.ty0), lines = uint32_t(r.ty1 - r.ty0 + 2);
         uint32_t j = 0;
+#if defined(TL_SPHERE_AVX512)
+        if (lines8) j = lineSpans8(f, c, l.radius, line0, lines, x0s, x1s);
+#endif
 #if defined(__SSE2__)
         const detail::V4 zero = {}, cx = zero + c.x, cy = zero + c.y, cz = zero + c.z, rv = zero + l.radius;
         for (; j < lines; j += 4) {
@@ -2728,8 +2757,8 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
         f.worldPlanes[i] = w / glm::length(glm::vec3(w));
     }
     if (f.refine) {   // (only rowSpan reads the row boundaries' slopes)
-        for (auto* v : {&mImpl->lineK, &mImpl->lineQ, &mImpl->lineInvQ, &mImpl->lineBMin}) growTo(*v, grid.tilesY + 4);
-        for (uint32_t j = 0; j < grid.tilesY + 4; ++j) {
+        for (auto* v : {&mImpl->lineK, &mImpl->lineQ, &mImpl->lineInvQ, &mImpl->lineBMin}) growTo(*v, grid.tilesY + 8);
+        for (uint32_t j = 0; j < grid.tilesY + 8; ++j) {
             const glm::vec2 kq = j <= grid.tilesY ? gpu::tl_screenLineSlope(p, f.view.viewport,
                                                                             float(std::min(j * grid.tileSize, grid.height)))
                                                   : glm::vec2(0.0f, 1.0f);

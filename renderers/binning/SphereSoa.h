@@ -375,6 +375,51 @@ __attribute__((target("avx2"), always_inline)) inline void sphereVec8(const Sphe
     o.tx1 = selectM8(none, M8{}, hx);
     o.ty1 = hy;
 }
+
+// lineSpanVec4 in 8 lanes (AVX2; callers check avx2Enabled()): the same operations lane for lane,
+// repeated rather than templated for the reason above (tested against the scalar call like it).
+__attribute__((target("avx2"), always_inline)) inline V8 vecAbs8(V8 v) { return (V8)((M8)v & 0x7fffffff); }
+__attribute__((target("avx2"), always_inline)) inline V8 vecSqrtRaw8(V8 v) { return (V8)_mm256_sqrt_ps((__m256)v); }
+__attribute__((target("avx2"), always_inline)) inline void lineSpanVec8(V8 cx, V8 cy, V8 cz, V8 r, V8 k, V8 q, V8 invQ, V8 bMin,
+                                                                          float p00, float p20, float width, V8& x0, V8& x1)
+{
+    const V8 zero = {}, big = zero + 1e30f;   // TL_BOUNDS_BIG
+    const V8 d0 = -cz;
+    const V8 dist = (cy - k * d0) * invQ;
+    const M8 in = ~(vecAbs8(dist) >= r);
+    const V8 rho = vecSqrtRaw8(r * r - dist * dist);
+    const V8 tc = (k * cy + d0) * invQ;
+    // tl_discRatioRange(a0 = c.x, b0 = tc, rho, bMin = nearZ * q): only its x and z matter here.
+    V8 rx = big, rz = -big;
+    const M8 ok = ~(tc + rho <= bMin);
+    const V8 l2 = cx * cx + tc * tc;
+    const V8 rho2 = rho * rho;
+    const M8 tangent = ok & (l2 > rho2);
+    const V8 t2 = l2 - rho2;
+    const V8 k1 = t2 / l2;
+    const V8 k2 = rho * vecSqrtRaw8(t2) / l2;
+    const V8 p1x = cx * k1 - tc * k2, p1y = tc * k1 + cx * k2;
+    const V8 p2x = cx * k1 + tc * k2, p2y = tc * k1 - cx * k2;
+    M8 m = tangent & (p1y >= bMin);
+    V8 ratio = p1x / p1y;
+    rx = (m & (ratio < rx)) ? ratio : rx;
+    rz = (m & (ratio > rz)) ? ratio : rz;
+    m = tangent & (p2y >= bMin);
+    ratio = p2x / p2y;
+    rx = (m & (ratio < rx)) ? ratio : rx;
+    rz = (m & (ratio > rz)) ? ratio : rz;
+    const V8 h = bMin - tc;
+    const M8 chord = ok & (vecAbs8(h) < rho);
+    const V8 w = vecSqrtRaw8(rho2 - h * h);
+    const V8 q0 = (cx - w) / bMin, q1 = (cx + w) / bMin;
+    rx = (chord & (q0 < rx)) ? q0 : rx;
+    rz = (chord & (q1 > rz)) ? q1 : rz;
+    const M8 empty = ~in | (rx > rz);
+    const V8 px0 = ((p00 * (rx * q) - p20) * 0.5f + 0.5f) * width;
+    const V8 px1 = ((p00 * (rz * q) - p20) * 0.5f + 0.5f) * width;
+    x0 = empty ? big : px0;
+    x1 = empty ? -big : px1;
+}
 #endif
 
 }  // namespace tl::binning::detail

@@ -385,3 +385,59 @@ TEST(SphereSoa, LineSpanLanesEqualScalar)
     EXPECT_GT(nearCut, 1000u);
 }
 #endif
+
+#if defined(TL_SPHERE_AVX512)
+namespace {
+// (a target("avx2") caller, so the always_inline 8-lane function can be inlined into it)
+__attribute__((target("avx2"))) void lineSpans8For(const float* cx, const float* cy, const float* cz, const float* r,
+                                                   const float* k, const float* q, float nearZ, const glm::mat4& proj,
+                                                   float width, float* x0, float* x1)
+{
+    using namespace tl::binning::detail;
+    V8 vcx, vcy, vcz, vr, vk, vq, vi, vb, o0, o1;
+    std::memcpy(&vcx, cx, 32), std::memcpy(&vcy, cy, 32), std::memcpy(&vcz, cz, 32), std::memcpy(&vr, r, 32);
+    std::memcpy(&vk, k, 32), std::memcpy(&vq, q, 32);
+    for (int l = 0; l < 8; ++l) vi[l] = 1.0f / q[l], vb[l] = nearZ * q[l];
+    lineSpanVec8(vcx, vcy, vcz, vr, vk, vq, vi, vb, proj[0][0], proj[2][0], width, o0, o1);
+    std::memcpy(x0, &o0, 32), std::memcpy(x1, &o1, 32);
+}
+}  // namespace
+
+// The 8-lane AVX2 twin (refined rows on AVX2 machines), bit for bit against the scalar call on the
+// same kinds of spheres and lines.
+TEST(SphereSoa, LineSpan8LanesEqualScalar)
+{
+    if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU";
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const glm::mat4 proj = test::makeProj(60.0f, g);
+    const float nearZ = gpu::tl_projNearFar(proj).x;
+    std::vector<glm::vec2> kq;
+    for (uint32_t j = 0; j <= g.tilesY; ++j)
+        kq.push_back(gpu::tl_screenLineSlope(proj, VP, float(std::min(j * g.tileSize, g.height))));
+    std::mt19937 rng(78);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    size_t nonEmpty = 0, empty = 0;
+    for (int n = 0; n < 10000; ++n) {
+        float cx[8], cy[8], cz[8], r[8], k[8], q[8], x0[8], x1[8];
+        for (int l = 0; l < 8; ++l) {
+            const int kind = (n + l) % 4;   // far, near-plane crossing, around the eye, behind
+            const float d = kind == 0 ? 2.0f + 40.0f * (u(rng) + 1.0f) : kind == 1 ? nearZ + 0.5f * u(rng)
+                          : kind == 2 ? 0.3f * u(rng) : -5.0f - 3.0f * u(rng);
+            cx[l] = d * 0.8f * u(rng), cy[l] = d * 0.5f * u(rng), cz[l] = -d;
+            r[l] = kind == 2 ? 0.5f + std::abs(u(rng)) : 0.05f + 3.0f * std::abs(u(rng));
+            const glm::vec2 line = kq[size_t(n * 11 + l) % kq.size()];
+            k[l] = line.x, q[l] = line.y;
+        }
+        lineSpans8For(cx, cy, cz, r, k, q, nearZ, proj, VP.x, x0, x1);
+        for (int l = 0; l < 8; ++l) {
+            const glm::vec2 ref = gpu::tl_sphereSpanOnLine(glm::vec3(cx[l], cy[l], cz[l]), r[l], glm::vec2(k[l], q[l]), nearZ, proj, VP);
+            const float got[2] = {x0[l], x1[l]};
+            ASSERT_EQ(std::memcmp(got, &ref.x, sizeof got), 0) << "lane " << l << ": " << got[0] << " " << got[1]
+                                                                << " against " << ref.x << " " << ref.y;
+            (ref.x <= ref.y ? nonEmpty : empty) += 1;
+        }
+    }
+    EXPECT_GT(nonEmpty, 5000u);
+    EXPECT_GT(empty, 5000u);
+}
+#endif
