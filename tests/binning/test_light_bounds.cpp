@@ -338,30 +338,47 @@ TEST(SphereSoa, VectorLanesEqualScalar)
 // crossing the near plane, holding the eye, behind it) against every tile-row boundary line,
 // lines that miss included. A mismatch here would make the fast variant's refined rows differ from
 // the thesis loop's.
+namespace {
+// The lane tests' cases: a 1000 x 563 grid of 16 px tiles, its row boundary lines, and view-space
+// spheres of four kinds (0 far, 1 crossing the near plane, 2 around the eye, 3 behind it).
+struct LineSpanCases {
+    const TileGrid g = TileGrid::make(1000, 563, 16);
+    const glm::mat4 proj = test::makeProj(60.0f, g);
+    const float nearZ = gpu::tl_projNearFar(proj).x;
+    std::vector<glm::vec2> kq;   // (k, q) of every boundary line
+    std::mt19937 rng;
+    std::uniform_real_distribution<float> u{-1.0f, 1.0f};
+    explicit LineSpanCases(uint32_t seed) : rng(seed)
+    {
+        for (uint32_t j = 0; j <= g.tilesY; ++j)
+            kq.push_back(gpu::tl_screenLineSlope(proj, VP, float(std::min(j * g.tileSize, g.height))));
+    }
+    void sphere(int kind, glm::vec3& c, float& r)
+    {
+        const float d = kind == 0 ? 2.0f + 40.0f * (u(rng) + 1.0f) : kind == 1 ? nearZ + 0.5f * u(rng)
+                      : kind == 2 ? 0.3f * u(rng) : -5.0f - 3.0f * u(rng);
+        c = glm::vec3(d * 0.8f * u(rng), d * 0.5f * u(rng), -d);
+        r = kind == 2 ? 0.5f + std::abs(u(rng)) : 0.05f + 3.0f * std::abs(u(rng));
+    }
+};
+}  // namespace
+
 #if defined(__SSE2__)
 TEST(SphereSoa, LineSpanLanesEqualScalar)
 {
     using namespace tl::binning::detail;
-    const TileGrid g = TileGrid::make(1000, 563, 16);
-    const glm::mat4 proj = test::makeProj(60.0f, g);
-    const float nearZ = gpu::tl_projNearFar(proj).x;
-    std::vector<glm::vec2> kq;
-    for (uint32_t j = 0; j <= g.tilesY; ++j)
-        kq.push_back(gpu::tl_screenLineSlope(proj, VP, float(std::min(j * g.tileSize, g.height))));
-    std::mt19937 rng(77);
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    LineSpanCases cs(77);
+    const glm::mat4& proj = cs.proj;
+    const float nearZ = cs.nearZ;
     size_t nonEmpty = 0, empty = 0, nearCut = 0;
     for (int n = 0; n < 20000; ++n) {
         glm::vec3 c[4];
         float r[4];
         glm::vec2 line[4];
         for (int k = 0; k < 4; ++k) {
-            const int kind = (n + k) % 4;   // far, near-plane crossing, around the eye, behind
-            const float d = kind == 0 ? 2.0f + 40.0f * (u(rng) + 1.0f) : kind == 1 ? nearZ + 0.5f * u(rng)
-                          : kind == 2 ? 0.3f * u(rng) : -5.0f - 3.0f * u(rng);
-            c[k] = glm::vec3(d * 0.8f * u(rng), d * 0.5f * u(rng), -d);
-            r[k] = kind == 2 ? 0.5f + std::abs(u(rng)) : 0.05f + 3.0f * std::abs(u(rng));
-            line[k] = kq[size_t(n * 7 + k) % kq.size()];
+            const int kind = (n + k) % 4;
+            cs.sphere(kind, c[k], r[k]);
+            line[k] = cs.kq[size_t(n * 7 + k) % cs.kq.size()];
             nearCut += kind == 1;
         }
         const V4 cx = {c[0].x, c[1].x, c[2].x, c[3].x}, cy = {c[0].y, c[1].y, c[2].y, c[3].y};
@@ -408,24 +425,17 @@ __attribute__((target("avx2"))) void lineSpans8For(const float* cx, const float*
 TEST(SphereSoa, LineSpan8LanesEqualScalar)
 {
     if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU";
-    const TileGrid g = TileGrid::make(1000, 563, 16);
-    const glm::mat4 proj = test::makeProj(60.0f, g);
-    const float nearZ = gpu::tl_projNearFar(proj).x;
-    std::vector<glm::vec2> kq;
-    for (uint32_t j = 0; j <= g.tilesY; ++j)
-        kq.push_back(gpu::tl_screenLineSlope(proj, VP, float(std::min(j * g.tileSize, g.height))));
-    std::mt19937 rng(78);
-    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    LineSpanCases cs(78);
+    const glm::mat4& proj = cs.proj;
+    const float nearZ = cs.nearZ;
     size_t nonEmpty = 0, empty = 0;
     for (int n = 0; n < 10000; ++n) {
         float cx[8], cy[8], cz[8], r[8], k[8], q[8], x0[8], x1[8];
         for (int l = 0; l < 8; ++l) {
-            const int kind = (n + l) % 4;   // far, near-plane crossing, around the eye, behind
-            const float d = kind == 0 ? 2.0f + 40.0f * (u(rng) + 1.0f) : kind == 1 ? nearZ + 0.5f * u(rng)
-                          : kind == 2 ? 0.3f * u(rng) : -5.0f - 3.0f * u(rng);
-            cx[l] = d * 0.8f * u(rng), cy[l] = d * 0.5f * u(rng), cz[l] = -d;
-            r[l] = kind == 2 ? 0.5f + std::abs(u(rng)) : 0.05f + 3.0f * std::abs(u(rng));
-            const glm::vec2 line = kq[size_t(n * 11 + l) % kq.size()];
+            glm::vec3 c;
+            cs.sphere((n + l) % 4, c, r[l]);
+            cx[l] = c.x, cy[l] = c.y, cz[l] = c.z;
+            const glm::vec2 line = cs.kq[size_t(n * 11 + l) % cs.kq.size()];
             k[l] = line.x, q[l] = line.y;
         }
         lineSpans8For(cx, cy, cz, r, k, q, nearZ, proj, VP.x, x0, x1);
