@@ -1,6 +1,5 @@
 // Reading the user's JSON files (settings / presets, sweeps) without ever throwing on or recursing
-// into what is in them: a file that is not a regular file (a folder, a FIFO) is refused before it
-// is opened, nesting deeper than 64 levels is refused before anything is built (nlohmann copies,
+// into what is in them: a folder is refused before it is opened (pipes are read: `<(jq ...)`), nesting deeper than 64 levels is refused before anything is built (nlohmann copies,
 // prints and destroys values recursively), every parse error becomes a message (syntax errors
 // with their byte, numbers past a double's range), a key given twice in one object is an error
 // (nlohmann would keep the last silently), and values in messages are shown briefly (jsonBrief).
@@ -74,7 +73,7 @@ struct JsonCheck {
         return true;
     }
     bool parse_error(size_t byte, const std::string&, const nlohmann::json::exception& e) {
-        if (e.id >= 400 && e.id < 500) error = std::string("number out of range (") + e.what() + ")";
+        if (e.id >= 400 && e.id < 500) error = "number out of range at byte " + std::to_string(byte) + " (past a double's range)";
         else error = "JSON syntax error at byte " + std::to_string(byte);
         return false;
     }
@@ -102,8 +101,10 @@ template <class Json> std::string readJsonFile(const std::string& path, const st
 {
     std::error_code ec;
     const auto st = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(st)) return "cannot open " + what + " '" + path + "': no such file";
-    if (!std::filesystem::is_regular_file(st)) return what + " '" + path + "' is not a regular file";
+    if (ec && ec != std::errc::no_such_file_or_directory) return "cannot open " + what + " '" + path + "': " + ec.message();
+    if (!std::filesystem::exists(st)) return "cannot open " + what + " '" + path + "': no such file";
+    // (a pipe is fine: `--settings <(jq ...)`; a folder is not)
+    if (std::filesystem::is_directory(st)) return what + " '" + path + "' is a folder, not a file";
     errno = 0;
     std::ifstream in(path, std::ios::binary);
     if (!in) return "cannot open " + what + " '" + path + "': " + std::strerror(errno ? errno : EIO);

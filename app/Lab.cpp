@@ -40,10 +40,6 @@ std::string Lab::loadScene(const Settings& s) {
     return "";
 }
 
-namespace {
-// What this GL implementation can allocate, checked before anything is made (otherwise the render
-// targets come out incomplete): the MSAA count of the multisampled float colour / depth textures
-// every renderer uses, and the texture size.
 std::string checkGpuLimits(const Settings& s) {
     GLint color = 0, depth = 0, samples = 0, size = 0;
     glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &color);
@@ -60,7 +56,6 @@ std::string checkGpuLimits(const Settings& s) {
                " is over this GL implementation's largest texture (GL_MAX_TEXTURE_SIZE " + std::to_string(size) + ")";
     return "";
 }
-}  // namespace
 
 std::string Lab::apply(const Settings& in) {
     // Out-of-range values and structures over the memory budget are refused as a whole:
@@ -296,7 +291,7 @@ std::string Lab::shaderErrors() const {
     std::string out;
     std::error_code ec;
     if (const auto root = gl::shaderRoot(); !std::filesystem::is_directory(root, ec))
-        out = "the shader folder '" + root.string() + "' does not exist (set TILELAB_SHADER_DIR, or run from the build)\n";
+        out = "the shader folder '" + root.string() + "' is not a folder that exists (set TILELAB_SHADER_DIR, or run from the build)\n";
     std::vector<std::string> seen;
     size_t at = 0;
     while (at < all.size()) {

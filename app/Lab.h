@@ -25,6 +25,11 @@
 
 namespace tl {
 
+// What this GL implementation (the current context) cannot allocate, checked before anything is
+// made (otherwise the render targets come out incomplete): the MSAA count of the multisampled
+// float colour / depth textures every renderer uses, and the texture size. "" or the reason.
+std::string checkGpuLimits(const Settings& s);
+
 class Lab {
 public:
     Lab();

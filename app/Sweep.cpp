@@ -250,7 +250,7 @@ std::string parseSweep(const std::string& text, const std::string& name, const S
         const OJson& b = j["base"];
         if (!b.is_object()) return fail("base: expected an object of settings key: value, got " + jsonBrief(b));
         for (auto it = b.begin(); it != b.end(); ++it) {
-            if (it.key() == "frames") return fail("base.frames: a sweep measures the top-level \"frames\" per point");
+            if (!findField(it.key())) return fail("base: unknown settings key '" + it.key() + "'");
             if (it.value().is_structured())
                 return fail("base." + it.key() + ": expected a single value, got " + jsonBrief(it.value()));
             if (std::string e = setFromJson(s.base, it.key(), plain(it.value())); !e.empty()) return fail("base: " + e);
@@ -353,8 +353,6 @@ std::string checkSweepScenes(const SweepSpec& spec) {
 std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out, bool checkScenes) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) return "sweep file '" + path + "' is a directory";
-    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-        return "sweep file '" + path + "' is not a regular file";
     std::ifstream in(path);
     if (!in) return "cannot open sweep file '" + path + "': " + std::strerror(errno ? errno : ENOENT);
     std::stringstream ss;
@@ -652,6 +650,14 @@ int runGrid(const SweepSpec& spec, const std::vector<SweepPoint>& points, const 
         std::fprintf(stderr, "tilelab: %s\n", ctx.error().c_str());
         return 3;
     }
+    // What the GL implementation cannot allocate (an MSAA count, a size) is refused for the whole
+    // grid before its first point renders, as the settings themselves were.
+    for (size_t i = 0; i < points.size(); ++i)
+        if (std::string e = checkGpuLimits(points[i].settings); !e.empty()) {
+            std::fprintf(stderr, "tilelab: configuration %zu of %zu (%s): %s\n", i + 1, points.size(),
+                         pointLabel(spec, points[i]).c_str(), e.c_str());
+            return 2;
+        }
     const gl::ContextInfo& info = ctx.value()->info();
     id.gpu = info.renderer;
     id.driver = info.version;

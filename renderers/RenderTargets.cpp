@@ -56,7 +56,8 @@ void RenderTargets::ensure(int w, int h, int samples) {
     glNamedFramebufferTexture(mLdrFbo.id(), GL_COLOR_ATTACHMENT0, mLdrColor.id(), 0);
     for (GLuint fbo : {mHdrFbo.id(), mResolvedFbo.id(), mLdrFbo.id()})
         if (glCheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-            const bool oom = glGetError() == GL_OUT_OF_MEMORY;
+            bool oom = false;
+            for (GLenum e = glGetError(), n = 0; e != GL_NO_ERROR && n < 16; e = glGetError(), ++n) oom |= e == GL_OUT_OF_MEMORY;
             throw std::runtime_error("cannot create the render targets (" + std::to_string(w) + "x" + std::to_string(h) + ", " +
                                      std::to_string(samples) + " samples): the framebuffer is incomplete" +
                                      (oom ? " (GL_OUT_OF_MEMORY: lower the resolution or the MSAA)" : ""));

@@ -1730,7 +1730,7 @@ void CpuBinner::Impl::fillRowUnbounded(uint32_t row, Scratch& s, const FrameCtx&
 #if defined(TL_SPHERE_AVX512)
 // A refined light's spans on its boundary lines line0 .. line0 + lines - 1, eight per AVX2 step
 // (lineSpanVec8; past the last line: f's padding lines, results unused). Returns the lines done.
-__attribute__((target("avx2"))) uint32_t lineSpans8(const FrameCtx& f, glm::vec3 c, float r, uint32_t line0, uint32_t lines,
+__attribute__((target("avx2"))) static uint32_t lineSpans8(const FrameCtx& f, glm::vec3 c, float r, uint32_t line0, uint32_t lines,
                                                     float* x0s, float* x1s)
 {
     using detail::V8;

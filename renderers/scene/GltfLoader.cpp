@@ -226,11 +226,41 @@ void frameSponza(SceneData& scene, float k) {
         if (bm.name == "bench") bm = bench;
 }
 
+// The deepest nesting of [ and { in JSON text (strings skipped): tinygltf parses `extras` and
+// `extensions` recursively, so a value nested 100,000 deep overflowed the stack.
+constexpr int GLTF_MAX_JSON_DEPTH = 128;
+int jsonDepth(const uint8_t* p, size_t n) {
+    int depth = 0, deepest = 0;
+    bool inString = false;
+    for (size_t i = 0; i < n; ++i) {
+        const uint8_t c = p[i];
+        if (inString) {
+            if (c == '\\') ++i;
+            else if (c == '"') inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+            if (deepest > GLTF_MAX_JSON_DEPTH) return deepest;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
 Result<tinygltf::Model> parse(const std::string& path, const std::vector<uint8_t>& bytes) {
     Container kind = detect(bytes);
     if (kind == Container::Unknown) return fileError(path, "not a glTF file (no 'glTF' binary magic and not JSON)");
     if (kind == Container::Binary)
         if (std::string problem = checkGlb(bytes); !problem.empty()) return fileError(path, problem);
+    {
+        // (.glb: its JSON chunk, which checkGlb found inside the file)
+        const size_t at = kind == Container::Binary ? 20 : 0;
+        const size_t n = kind == Container::Binary ? size_t(readU32(bytes, 12)) : bytes.size();
+        if (jsonDepth(bytes.data() + at, std::min(n, bytes.size() - at)) > GLTF_MAX_JSON_DEPTH)
+            return fileError(path, "its JSON is nested deeper than " + std::to_string(GLTF_MAX_JSON_DEPTH) + " levels");
+    }
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&checkedImageLoader, nullptr);
     loader.SetFsCallbacks({&statFileExists, &tinygltf::ExpandFilePath, &regularFileReader, &tinygltf::WriteWholeFile, nullptr});

@@ -5,10 +5,30 @@
 #include <nlohmann/json.hpp>
 
 #include "Exporters.h"
+#include "JsonFile.h"
 #include "Renderer.h"
 #include "Settings.h"
 
 using namespace tl;
+
+TEST(JsonFile, KeysOncePerObjectDepthBoundedNumbersInRange) {
+    nlohmann::json j;
+    // the same key in sibling and nested objects, and in objects inside arrays, is fine
+    EXPECT_EQ(tl::parseJsonText(R"({"a": {"x": 1}, "b": {"x": 2, "c": {"x": 3}}, "d": [{"x": 1}, {"x": 2}], "x": 0})", j), "");
+    EXPECT_EQ(j["d"][1]["x"], 2);
+    // twice in one object is not, at any depth
+    EXPECT_NE(tl::parseJsonText(R"({"a": {"x": 1, "x": 2}})", j).find("duplicate key 'x'"), std::string::npos);
+    EXPECT_NE(tl::parseJsonText(R"([{"k": 1}, {"k": 2, "k": 3}])", j).find("duplicate key 'k'"), std::string::npos);
+    // 64 levels parse, 65 do not
+    EXPECT_EQ(tl::parseJsonText(std::string(64, '[') + std::string(64, ']'), j), "");
+    EXPECT_NE(tl::parseJsonText(std::string(65, '[') + std::string(65, ']'), j).find("nested deeper than 64"), std::string::npos);
+    EXPECT_NE(tl::parseJsonText(R"({"lights": 1e400})", j).find("number out of range at byte"), std::string::npos);
+    EXPECT_NE(tl::parseJsonText(R"({"lights": )", j).find("JSON syntax error at byte"), std::string::npos);
+    // values in messages: scalars as JSON, big structures by size
+    EXPECT_EQ(tl::jsonBrief(nlohmann::json::parse("[1, 2]")), "[1,2]");
+    EXPECT_EQ(tl::jsonBrief(nlohmann::json::parse("[[1], 2]")), "an array of 2 values");
+    EXPECT_EQ(tl::jsonBrief(nlohmann::json::parse(R"({"a": {}})")), "an object of 1 key");
+}
 
 TEST(Settings, JsonRoundTripCoversEveryField) {
     Settings s;

@@ -37,9 +37,9 @@ python3 -c "import sys; open(sys.argv[1],'w').write('{\"lights\": '+'['*100000+'
 expect 2 "nested deeper than 64 levels" --settings "$tmp/deep.json"
 echo '{"lights": 1e400}' > "$tmp/huge.json"
 expect 2 "number out of range" --settings "$tmp/huge.json"
-expect 2 "is not a regular file" --settings "$tmp"
-mkfifo "$tmp/fifo.json"
-expect 2 "is not a regular file" --settings "$tmp/fifo.json"
+expect 2 "is a folder, not a file" --settings "$tmp"
+# (a pipe is read: generated settings)
+expect 0 "" --settings <(echo '{"lights": 8}') --scene atrium --width 32 --height 32 --frames 1
 echo '{"lights": 16, "lights": 32}' > "$tmp/dup.json"
 expect 2 "duplicate key 'lights'" --settings "$tmp/dup.json"
 echo '{"base": {}, "axes": {"frames": [1, 2]}, "frames": 1}' > "$tmp/fa.json"
@@ -57,8 +57,16 @@ if [ "$rc" = 2 ] && grep -q "GL_MAX_COLOR_TEXTURE_SAMPLES" <<<"$err"; then echo 
 elif [ "$rc" = 0 ]; then echo "ok: --msaa 8 supported here"
 else echo "FAIL: --msaa 8 -> rc=$rc: $err"; fail=1; fi
 # a dump the renderer cannot write is refused before the frames
-expect 2 "renderer 'forward' builds no tile lists" --renderer forward --lights 4 --width 32 --height 32 --frames 1 --dump-tiles "$tmp/d.json"
+expect 2 "renderer 'forward' builds no tile lists" --renderer forward --lights 4 --width 32 --height 32 --frames 1 --dump-tiles "$tmp/d.json" --screenshot "$tmp/dump-refused.png"
+[ ! -e "$tmp/dump-refused.png" ] || { echo "FAIL: --dump-tiles with forward rendered (and wrote its screenshot) before refusing"; fail=1; }
 expect 2 "builds no cluster lists" --renderer tiled-gpu --lights 4 --width 32 --height 32 --frames 1 --dump-clusters "$tmp/c.json"
+# a sweep point at an MSAA the GL implementation cannot allocate: refused before any point renders
+echo '{"base": {"width": 32, "height": 32, "lights": 4}, "axes": {"msaa": [1, 8]}, "frames": 1, "warmup_frames": 0}' > "$tmp/msaa.json"
+err=$("$BIN" --headless --sweep "$tmp/msaa.json" --out "$tmp/msaa.csv" 2>&1 >/dev/null); rc=$?
+rows=$(($(wc -l < "$tmp/msaa.csv") - 1))
+if [ "$rc" = 2 ] && grep -q "configuration 2 of 2.*GL_MAX_COLOR_TEXTURE_SAMPLES" <<<"$err" && [ "$rows" = 0 ]; then echo "ok: sweep msaa 8 refused up front"
+elif [ "$rc" = 0 ]; then echo "ok: sweep msaa 8 supported here"
+else echo "FAIL: sweep msaa 8 -> rc=$rc rows=$rows: $err"; fail=1; fi
 # a missing output folder is made
 expect 0 "" --scene atrium --lights 4 --width 32 --height 32 --frames 1 --screenshot "$tmp/new/dir/a.png" --timings "$tmp/new/t.csv"
 [ -f "$tmp/new/dir/a.png" ] && [ -f "$tmp/new/t.csv" ] || { echo "FAIL: output folders not made"; fail=1; }

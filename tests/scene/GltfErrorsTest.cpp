@@ -154,6 +154,13 @@ TEST(GltfErrors, NonFiniteOrOutOfRangeGeometry) {
     }
 }
 
+TEST(GltfErrors, DeeplyNestedExtrasRefused) {
+    // tinygltf parses extras recursively: 100,000 levels overflowed the stack.
+    std::string json = quadJson({});
+    json.insert(json.rfind('}'), ",\"extras\":" + std::string(100000, '[') + std::string(100000, ']'));
+    expectError(writeFile("deep-extras.gltf", json), {"nested deeper than 128 levels"});
+}
+
 TEST(GltfErrors, RequiredExtensionRefused) {
     std::string json = quadJson({});
     json.insert(json.rfind('}'), R"(,"extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"])");
