@@ -176,50 +176,57 @@ __attribute__((always_inline)) inline void sphereVec4(const SphereFrame& f, cons
 // operation, so lane k equals the scalar call bit for bit (tested): view-space centres c, radii r,
 // the lines' slopes k and q = sqrt(1 + k^2) (tl_screenLineSlope) with the scalar call's own
 // per-line terms invQ = 1 / q and bMin = nearZ * q (per frame, not per light: they are off the
-// latency chain), proj[0][0], proj[2][0] and the viewport width as in the scalar call. x0, x1: the span in pixels, (BIG, -BIG) when empty.
+// latency chain), proj[0][0], proj[2][0] and the viewport width as in the scalar call. x0, x1: the
+// span in pixels, (BIG, -BIG) when empty.
 // Every branch of the scalar code becomes a lane mask; lanes a branch skips compute garbage
 // (NaN) that the masks never let through.
 inline V4 vecAbs(V4 v) { return (V4)((M4)v & 0x7fffffff); }
 inline V4 vecSqrtRaw(V4 v) { return (V4)_mm_sqrt_ps((__m128)v); }
+// The body of lineSpanVec4 / lineSpanVec8, written once for both vector widths (V, M: the float
+// and mask vector types; ABS, SQRT: their |x| and raw square root). A macro rather than a
+// template: GCC lowers generic vector code per function, so a template without the avx2 target
+// would come out as SSE code before it is inlined into the 8-lane function.
+#define TL_LINE_SPAN_BODY(V, M, ABS, SQRT) \
+    const V zero = {}, big = zero + 1e30f; /* TL_BOUNDS_BIG */                                       \
+    const V d0 = -cz;                                                                                \
+    const V dist = (cy - k * d0) * invQ;                                                             \
+    const M in = ~(ABS(dist) >= r);                                                                  \
+    const V rho = SQRT(r * r - dist * dist);                                                         \
+    const V tc = (k * cy + d0) * invQ;                                                               \
+    /* tl_discRatioRange(a0 = c.x, b0 = tc, rho, bMin = nearZ * q): only its x and z matter here. */ \
+    V rx = big, rz = -big;                                                                           \
+    const M ok = ~(tc + rho <= bMin);                                                                \
+    const V l2 = cx * cx + tc * tc;                                                                  \
+    const V rho2 = rho * rho;                                                                        \
+    const M tangent = ok & (l2 > rho2);                                                              \
+    const V t2 = l2 - rho2;                                                                          \
+    const V k1 = t2 / l2;                                                                            \
+    const V k2 = rho * SQRT(t2) / l2;                                                                \
+    const V p1x = cx * k1 - tc * k2, p1y = tc * k1 + cx * k2;                                        \
+    const V p2x = cx * k1 + tc * k2, p2y = tc * k1 - cx * k2;                                        \
+    M m = tangent & (p1y >= bMin);                                                                   \
+    V ratio = p1x / p1y;                                                                             \
+    rx = (m & (ratio < rx)) ? ratio : rx;                                                            \
+    rz = (m & (ratio > rz)) ? ratio : rz;                                                            \
+    m = tangent & (p2y >= bMin);                                                                     \
+    ratio = p2x / p2y;                                                                               \
+    rx = (m & (ratio < rx)) ? ratio : rx;                                                            \
+    rz = (m & (ratio > rz)) ? ratio : rz;                                                            \
+    const V h = bMin - tc;                                                                           \
+    const M chord = ok & (ABS(h) < rho);                                                             \
+    const V w = SQRT(rho2 - h * h);                                                                  \
+    const V q0 = (cx - w) / bMin, q1 = (cx + w) / bMin;                                              \
+    rx = (chord & (q0 < rx)) ? q0 : rx;                                                              \
+    rz = (chord & (q1 > rz)) ? q1 : rz;                                                              \
+    const M empty = ~in | (rx > rz);                                                                 \
+    const V px0 = ((p00 * (rx * q) - p20) * 0.5f + 0.5f) * width;                                    \
+    const V px1 = ((p00 * (rz * q) - p20) * 0.5f + 0.5f) * width;                                    \
+    x0 = empty ? big : px0;                                                                          \
+    x1 = empty ? -big : px1;
 inline void lineSpanVec4(V4 cx, V4 cy, V4 cz, V4 r, V4 k, V4 q, V4 invQ, V4 bMin, float p00, float p20, float width,
                          V4& x0, V4& x1)
 {
-    const V4 zero = {}, big = zero + 1e30f;   // TL_BOUNDS_BIG
-    const V4 d0 = -cz;
-    const V4 dist = (cy - k * d0) * invQ;
-    const M4 in = ~(vecAbs(dist) >= r);
-    const V4 rho = vecSqrtRaw(r * r - dist * dist);
-    const V4 tc = (k * cy + d0) * invQ;
-    // tl_discRatioRange(a0 = c.x, b0 = tc, rho, bMin = nearZ * q): only its x and z matter here.
-    V4 rx = big, rz = -big;
-    const M4 ok = ~(tc + rho <= bMin);
-    const V4 l2 = cx * cx + tc * tc;
-    const V4 rho2 = rho * rho;
-    const M4 tangent = ok & (l2 > rho2);
-    const V4 t2 = l2 - rho2;
-    const V4 k1 = t2 / l2;
-    const V4 k2 = rho * vecSqrtRaw(t2) / l2;
-    const V4 p1x = cx * k1 - tc * k2, p1y = tc * k1 + cx * k2;
-    const V4 p2x = cx * k1 + tc * k2, p2y = tc * k1 - cx * k2;
-    M4 m = tangent & (p1y >= bMin);
-    V4 ratio = p1x / p1y;
-    rx = (m & (ratio < rx)) ? ratio : rx;
-    rz = (m & (ratio > rz)) ? ratio : rz;
-    m = tangent & (p2y >= bMin);
-    ratio = p2x / p2y;
-    rx = (m & (ratio < rx)) ? ratio : rx;
-    rz = (m & (ratio > rz)) ? ratio : rz;
-    const V4 h = bMin - tc;
-    const M4 chord = ok & (vecAbs(h) < rho);
-    const V4 w = vecSqrtRaw(rho2 - h * h);
-    const V4 q0 = (cx - w) / bMin, q1 = (cx + w) / bMin;
-    rx = (chord & (q0 < rx)) ? q0 : rx;
-    rz = (chord & (q1 > rz)) ? q1 : rz;
-    const M4 empty = ~in | (rx > rz);
-    const V4 px0 = ((p00 * (rx * q) - p20) * 0.5f + 0.5f) * width;
-    const V4 px1 = ((p00 * (rz * q) - p20) * 0.5f + 0.5f) * width;
-    x0 = empty ? big : px0;
-    x1 = empty ? -big : px1;
+    TL_LINE_SPAN_BODY(V4, M4, vecAbs, vecSqrtRaw)
 }
 #endif
 
@@ -376,49 +383,14 @@ __attribute__((target("avx2"), always_inline)) inline void sphereVec8(const Sphe
     o.ty1 = hy;
 }
 
-// lineSpanVec4 in 8 lanes (AVX2; callers check avx2Enabled()): the same operations lane for lane,
-// repeated rather than templated for the reason above (tested against the scalar call like it).
+// lineSpanVec4 in 8 lanes (AVX2; callers check avx2Enabled()): the same body (TL_LINE_SPAN_BODY),
+// tested against the scalar call like it.
 __attribute__((target("avx2"), always_inline)) inline V8 vecAbs8(V8 v) { return (V8)((M8)v & 0x7fffffff); }
 __attribute__((target("avx2"), always_inline)) inline V8 vecSqrtRaw8(V8 v) { return (V8)_mm256_sqrt_ps((__m256)v); }
 __attribute__((target("avx2"), always_inline)) inline void lineSpanVec8(V8 cx, V8 cy, V8 cz, V8 r, V8 k, V8 q, V8 invQ, V8 bMin,
                                                                           float p00, float p20, float width, V8& x0, V8& x1)
 {
-    const V8 zero = {}, big = zero + 1e30f;   // TL_BOUNDS_BIG
-    const V8 d0 = -cz;
-    const V8 dist = (cy - k * d0) * invQ;
-    const M8 in = ~(vecAbs8(dist) >= r);
-    const V8 rho = vecSqrtRaw8(r * r - dist * dist);
-    const V8 tc = (k * cy + d0) * invQ;
-    // tl_discRatioRange(a0 = c.x, b0 = tc, rho, bMin = nearZ * q): only its x and z matter here.
-    V8 rx = big, rz = -big;
-    const M8 ok = ~(tc + rho <= bMin);
-    const V8 l2 = cx * cx + tc * tc;
-    const V8 rho2 = rho * rho;
-    const M8 tangent = ok & (l2 > rho2);
-    const V8 t2 = l2 - rho2;
-    const V8 k1 = t2 / l2;
-    const V8 k2 = rho * vecSqrtRaw8(t2) / l2;
-    const V8 p1x = cx * k1 - tc * k2, p1y = tc * k1 + cx * k2;
-    const V8 p2x = cx * k1 + tc * k2, p2y = tc * k1 - cx * k2;
-    M8 m = tangent & (p1y >= bMin);
-    V8 ratio = p1x / p1y;
-    rx = (m & (ratio < rx)) ? ratio : rx;
-    rz = (m & (ratio > rz)) ? ratio : rz;
-    m = tangent & (p2y >= bMin);
-    ratio = p2x / p2y;
-    rx = (m & (ratio < rx)) ? ratio : rx;
-    rz = (m & (ratio > rz)) ? ratio : rz;
-    const V8 h = bMin - tc;
-    const M8 chord = ok & (vecAbs8(h) < rho);
-    const V8 w = vecSqrtRaw8(rho2 - h * h);
-    const V8 q0 = (cx - w) / bMin, q1 = (cx + w) / bMin;
-    rx = (chord & (q0 < rx)) ? q0 : rx;
-    rz = (chord & (q1 > rz)) ? q1 : rz;
-    const M8 empty = ~in | (rx > rz);
-    const V8 px0 = ((p00 * (rx * q) - p20) * 0.5f + 0.5f) * width;
-    const V8 px1 = ((p00 * (rz * q) - p20) * 0.5f + 0.5f) * width;
-    x0 = empty ? big : px0;
-    x1 = empty ? -big : px1;
+    TL_LINE_SPAN_BODY(V8, M8, vecAbs8, vecSqrtRaw8)
 }
 #endif
 
