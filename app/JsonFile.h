@@ -96,8 +96,8 @@ template <class Json> std::string parseJsonText(const std::string& text, Json& o
     return "";
 }
 
-// Reads and parses the file at `path`; "" or a message naming the file (`what`: "settings file").
-template <class Json> std::string readJsonFile(const std::string& path, const std::string& what, Json& out)
+// Reads the file at `path` into `text`; "" or a message naming the file (`what`: "settings file").
+inline std::string readTextFile(const std::string& path, const std::string& what, std::string& text)
 {
     std::error_code ec;
     const auto st = std::filesystem::status(path, ec);
@@ -111,7 +111,16 @@ template <class Json> std::string readJsonFile(const std::string& path, const st
     std::stringstream ss;
     ss << in.rdbuf();
     if (in.bad()) return "cannot read " + what + " '" + path + "'";
-    if (std::string e = parseJsonText(ss.str(), out); !e.empty()) return what + " '" + path + "': " + e;
+    text = ss.str();
+    return "";
+}
+
+// Reads and parses the file at `path`; "" or a message naming the file.
+template <class Json> std::string readJsonFile(const std::string& path, const std::string& what, Json& out)
+{
+    std::string text;
+    if (std::string e = readTextFile(path, what, text); !e.empty()) return e;
+    if (std::string e = parseJsonText(text, out); !e.empty()) return what + " '" + path + "': " + e;
     return "";
 }
 

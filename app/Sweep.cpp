@@ -351,13 +351,9 @@ std::string checkSweepScenes(const SweepSpec& spec) {
 }
 
 std::string loadSweepFile(const std::string& path, const Settings& start, SweepSpec& out, bool checkScenes) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) return "sweep file '" + path + "' is a directory";
-    std::ifstream in(path);
-    if (!in) return "cannot open sweep file '" + path + "': " + std::strerror(errno ? errno : ENOENT);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parseSweep(ss.str(), path, start, out, checkScenes);
+    std::string text;
+    if (std::string e = readTextFile(path, "sweep file", text); !e.empty()) return e;
+    return parseSweep(text, path, start, out, checkScenes);
 }
 
 uint64_t gridSize(const SweepSpec& spec) {
