@@ -35,7 +35,7 @@ std::string num(double v) {
 struct StatCol { const char* name; double FrameStats::*member; };
 const StatCol STAT_COLS[] = {
     {"cpu_tiling_ms", &FrameStats::cpuTilingMs},   {"cpu_tiling_threads", &FrameStats::cpuTilingThreads},
-    {"upload_ms", &FrameStats::uploadMs},
+    {"upload_ms", &FrameStats::uploadMs},          {"upload_wait_ms", &FrameStats::uploadWaitMs},
     {"gpu_tiling_ms", &FrameStats::gpuTilingMs},   {"gpu_tiling_fine_ms", &FrameStats::gpuTilingFineMs},
     {"depth_prepass_ms", &FrameStats::depthPrepassMs},
     {"shading_ms", &FrameStats::shadingMs},        {"gpu_frame_ms", &FrameStats::gpuFrameMs},

@@ -176,10 +176,12 @@ void Lab::collectTimers() {
 void Lab::frame(double dt) {
     auto t0 = Clock::now();
     gl::DebugGroup g("frame");
+    double lightsWaitMs = 0;   // the lights' staging wait, added to the tile lists' below
     if (mSettings.animate) {
         mTime += dt * mSettings.animationSpeed;
         animateLights(mLights, mTime);
         uploadLights();
+        lightsWaitMs = mLightBuffer.waitMs();
     }
     mTargets.ensure(mSettings.width, mSettings.height, mSettings.msaa);
     glm::mat4 view = viewMatrix(), proj = projMatrix();
@@ -209,6 +211,7 @@ void Lab::frame(double dt) {
                      mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, stats, mTimers};
     mTimers.frame.begin(mFrame);
     mRenderer->render(ctx);
+    if (lightsWaitMs > 0) stats.uploadWaitMs = (std::isnan(stats.uploadWaitMs) ? 0.0 : stats.uploadWaitMs) + lightsWaitMs;
     mTargets.resolveAndTonemap(mSettings.exposure);
     if (mSettings.overlay == "waste" && mRenderer->tileHeaderBuffer() && mRenderer->tileIndexBuffer()) {
         const uint32_t S = f.viewport.z;

@@ -91,6 +91,7 @@ const TimingCol TIMING_COLS[] = {
     {"shading_ms", &FrameStats::shadingMs},      {"gpu_tiling_ms", &FrameStats::gpuTilingMs},
     {"gpu_tiling_fine_ms", &FrameStats::gpuTilingFineMs},
     {"cpu_tiling_ms", &FrameStats::cpuTilingMs}, {"upload_ms", &FrameStats::uploadMs},
+    {"upload_wait_ms", &FrameStats::uploadWaitMs},
     {"cpu_frame_ms", &FrameStats::cpuFrameMs},
 };
 // Stats of the last measured frame.

@@ -282,13 +282,9 @@ void ClusteredRenderer::assignCpu(FrameContext& ctx) {
     }
     size_t entries = std::min<size_t>(mLists.indices.size(), size_t(mBudgetEntries));
     gl::growBuffer(mIndices, mIndexBytes, entries * 4, "clustered: cluster light indices");
-    glInvalidateBufferData(mHeaders.id());
-    glNamedBufferSubData(mHeaders.id(), 0, GLsizeiptr(clusters) * 16, mHeaderData.data());
-    if (entries) {
-        glInvalidateBufferData(mIndices.id());
-        glNamedBufferSubData(mIndices.id(), 0, GLsizeiptr(entries * 4), mLists.indices.data());
-    }
-    ctx.stats.uploadMs = std::chrono::duration<double, std::milli>(Clock::now() - u0).count();
+    ctx.stats.uploadWaitMs = gl::uploadThrough(mHeaderStaging, mHeaders.id(), mHeaderData.data(), size_t(clusters) * 16) +
+                             gl::uploadThrough(mIndexStaging, mIndices.id(), mLists.indices.data(), entries * 4);
+    ctx.stats.uploadMs = std::chrono::duration<double, std::milli>(Clock::now() - u0).count() - ctx.stats.uploadWaitMs;
     ctx.stats.uploadBytes = double(clusters * 16 + entries * 4);
     ctx.stats.visibleLights = mLists.visibleLights;
     ctx.stats.maxTileLights = mLists.maxCount();

@@ -84,6 +84,7 @@ private:
     uint64_t mBudgetEntries = 0;
     // GPU structures
     gl::Buffer mSlices, mOccupancy, mHeaders, mIndices, mCounts, mStats, mSummary, mLightRecords;
+    gl::UploadRing mHeaderStaging{"clustered: cluster headers (staging)"}, mIndexStaging{"clustered: cluster light indices (staging)"};
     size_t mSliceBytes = 0, mOccBytes = 0, mHeaderBytes = 0, mIndexBytes = 0, mCountBytes = 0, mSummaryBytes = 0, mRecordBytes = 0;
     uint32_t mCapacity = 0, mWantCapacity = 0;
     // two levels

@@ -14,7 +14,10 @@ struct FrameStats {
     uint64_t frame = 0;
     double cpuTilingMs = NA;      // CPU binning
     double cpuTilingThreads = NA; //   threads it ran on (cpu_threads 0: one or all, per frame)
-    double uploadMs = NA;         // CPU time spent uploading tile lists
+    double uploadMs = NA;         // CPU time spent uploading tile lists (packing, copies, commands)
+    double uploadWaitMs = NA;     //   time the uploads (tile lists; animated lights) waited for a staging
+                                  //   slot the GPU still read (the GPU 3 frames behind; not in uploadMs,
+                                  //   in cpuFrameMs)
     double gpuTilingMs = NA;      // compute culling dispatch
     double gpuTilingFineMs = NA;  //   of it, the per-tile list passes (tiled-gpu, tiled-deferred; the
                                   //   rest: light records, rect counts, coarse level, depth bounds)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 
 #include "gpu_shared.h"
 #include "../shaders/tiled/tile_cull_shared.h"
@@ -68,35 +69,44 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
 
 void TiledCpuRenderer::uploadCompact(FrameContext& ctx) {
     auto t0 = Clock::now();
-    // Pack: fixed-depth lists (drop/importance) have holes past each tile's count; the GPU
-    // gets only the refs, prefix-summed (unbounded lists are packed already).
-    size_t tiles = mLists.count.size();
-    mHeaderData.resize(tiles);
-    mPacked.clear();
-    mPacked.reserve(size_t(mLists.totalRefs()));
+    // Pack straight into the staging memory: fixed-depth lists (drop / importance) may have holes
+    // past each tile's count (the thesis tiler's fixed stride); the GPU gets only the refs,
+    // prefix-summed. Lists that are packed already (the fast tiler's, unbounded ones) go in one copy.
+    const size_t tiles = mLists.count.size();
+    auto* hdr = static_cast<GpuTileHeader*>(mHeaders.map(tiles * sizeof(GpuTileHeader)));
+    uint32_t refs = 0;
+    bool packed = true;
     for (size_t t = 0; t < tiles; ++t) {
-        mHeaderData[t].data = glm::uvec4(uint32_t(mPacked.size()), mLists.count[t], mLists.dropped[t], 0);
-        const uint32_t* src = mLists.indices.data() + mLists.offset[t];
-        mPacked.insert(mPacked.end(), src, src + mLists.count[t]);
+        hdr[t].data = glm::uvec4(refs, mLists.count[t], mLists.dropped[t], 0);
+        packed &= mLists.offset[t] == refs;
+        refs += mLists.count[t];
     }
-    if (mPacked.empty()) mPacked.push_back(0);
-    size_t bytes = mHeaders.upload(mHeaderData.data(), tiles * sizeof(GpuTileHeader));
-    bytes += mIndices.upload(mPacked.data(), mPacked.size() * 4);
+    auto* dst = static_cast<uint32_t*>(mIndices.map(std::max<size_t>(refs, 1) * 4));
+    if (refs == 0) dst[0] = 0;
+    else if (packed) std::memcpy(dst, mLists.indices.data(), size_t(refs) * 4);
+    else
+        for (size_t t = 0; t < tiles; ++t)
+            std::memcpy(dst + hdr[t].data.x, mLists.indices.data() + mLists.offset[t], size_t(mLists.count[t]) * 4);
+    mPackedRefs = refs;
+    size_t bytes = mHeaders.commit(tiles * sizeof(GpuTileHeader));
+    bytes += mIndices.commit(std::max<size_t>(refs, 1) * 4);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_HEADERS, mHeaders.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_TILE_INDICES, mIndices.id());
-    ctx.stats.uploadMs = msSince(t0);
+    ctx.stats.uploadWaitMs = mHeaders.waitMs() + mIndices.waitMs();
+    ctx.stats.uploadMs = msSince(t0) - ctx.stats.uploadWaitMs;
     ctx.stats.uploadBytes = double(bytes);
     ctx.stats.tileMemoryBytes = double(mHeaders.capacity() + mIndices.capacity());
 }
 
-void TiledCpuRenderer::uploadHeadersOnly() {
+double TiledCpuRenderer::uploadHeadersOnly() {
     size_t tiles = mLists.count.size();
-    mHeaderData.resize(tiles);
-    for (size_t t = 0; t < tiles; ++t) mHeaderData[t].data = glm::uvec4(mLists.offset[t], mLists.count[t], mLists.dropped[t], 0);
-    mHeaders.upload(mHeaderData.data(), tiles * sizeof(gpu::GpuTileHeader));
+    auto* hdr = static_cast<GpuTileHeader*>(mHeaders.map(tiles * sizeof(GpuTileHeader)));
+    for (size_t t = 0; t < tiles; ++t) hdr[t].data = glm::uvec4(mLists.offset[t], mLists.count[t], mLists.dropped[t], 0);
+    mHeaders.commit(tiles * sizeof(GpuTileHeader));
+    return mHeaders.waitMs();
 }
 
-void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
+void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
     auto t0 = Clock::now();
     int tx = mLists.grid.tilesX, ty = mLists.grid.tilesY;
     int depth = int(mLists.policy == binning::OverflowPolicy::Unbounded ? std::max<uint32_t>(1, mLists.maxCount()) : mLists.depth);
@@ -112,6 +122,8 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
     }
     size_t layer = size_t(tx) * ty;
     size_t n = layer * size_t(mTexD);
+    // Built layer-major in client memory (scattered writes), then one sequential copy into the
+    // staging slot the texture upload reads as a pixel-unpack buffer.
     auto fill = [&](auto& data) {
         data.assign(n, 0);
         for (size_t t = 0; t < layer; ++t) {
@@ -121,19 +133,24 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx) {
             for (uint32_t i = 0; i < c; ++i) data[(size_t(i) + 1) * layer + t] = decltype(data[0] + 0)(src[i]);
         }
     };
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const void* data;
     size_t bytes;
-    if (use16) {
-        fill(mTex16Data);
-        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, GL_UNSIGNED_SHORT, mTex16Data.data());
-        bytes = n * 2;
+    if (use16) { fill(mTex16Data); data = mTex16Data.data(); bytes = n * 2; }
+    else { fill(mTex32Data); data = mTex32Data.data(); bytes = n * 4; }
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const GLenum type = use16 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT;
+    if (void* p = mTexStaging.begin(bytes)) {
+        std::memcpy(p, data, bytes);
+        glBindBuffer(GL_PIXEL_UNPACK_BUFFER, mTexStaging.buffer());
+        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, type, nullptr);
+        glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+        mTexStaging.end();
     } else {
-        fill(mTex32Data);
-        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, GL_UNSIGNED_INT, mTex32Data.data());
-        bytes = n * 4;
+        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, type, data);
     }
     glBindTextureUnit(TL_TEX_TILE3D, mTex3d.id());
-    ctx.stats.uploadMs = msSince(t0);
+    ctx.stats.uploadWaitMs = mTexStaging.waitMs() + (headersToo ? uploadHeadersOnly() : 0.0);
+    ctx.stats.uploadMs = msSince(t0) - ctx.stats.uploadWaitMs;
     ctx.stats.uploadBytes = double(bytes);
     ctx.stats.tileMemoryBytes = double(bytes);
 }
@@ -178,7 +195,7 @@ void TiledCpuRenderer::refine(FrameContext& ctx, uint32_t depthMode) {
     mTileDepth.run(ctx, grid, depthMode);
     const size_t tiles = grid.tileCount();
     gl::growBuffer(mRefinedHeaders, mRefinedHeaderBytes, tiles * sizeof(GpuTileHeader), "tiled-cpu: refined tile headers (depth bounds)");
-    gl::growBuffer(mRefinedIndices, mRefinedIndexBytes, std::max<size_t>(mPacked.size(), 4) * 4,
+    gl::growBuffer(mRefinedIndices, mRefinedIndexBytes, std::max<size_t>(mPackedRefs, 4) * 4,
                    "tiled-cpu: refined tile light indices (depth bounds)");
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_HEADERS, mHeaders.id());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, TL_SSBO_COARSE_INDICES, mIndices.id());
@@ -206,8 +223,7 @@ void TiledCpuRenderer::render(FrameContext& ctx) {
     {
         gl::DebugGroup u("upload tile lists");
         if (tex3d) {
-            uploadTexture3d(ctx);
-            if (ctx.settings.overlay != "none") uploadHeadersOnly();
+            uploadTexture3d(ctx, ctx.settings.overlay != "none");
         } else {
             uploadCompact(ctx);
         }

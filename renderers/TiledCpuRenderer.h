@@ -7,8 +7,11 @@
 //              16-bit indices below 65536 lights, depth bounded by GL_MAX_3D_TEXTURE_SIZE
 //   compact    per-tile (offset, count, dropped) headers + one packed index list (SSBOs):
 //              only the stored refs travel, however large the tile depth
-// Upload: buffers/textures are invalidated then rewritten (the driver renames storage
-// in flight, so the CPU never waits for the GPU); bytes and time are recorded.
+// Upload: through persistently mapped staging rings (gl::UploadRing, 3 frames deep): the compact
+// lists are packed straight into the staging memory and copied on the GPU into the lists'
+// buffers, the 3D texture is uploaded from its staging slot as a pixel-unpack buffer. The CPU
+// waits only when the GPU is 3 frames behind (upload_wait_ms, not counted in upload_ms); bytes
+// and time are recorded.
 // Depth bounds (--depth-bounds minmax|bitmask; the thesis's future work "min/max depth culling
 // per tile"): the CPU cannot see this frame's depth buffer, so it bins by the light rects as
 // always; after the depth pre-pass the GPU reduces each tile's depth (TileDepthBounds, as
@@ -52,8 +55,8 @@ public:
 private:
     void binLights(FrameContext& ctx);
     void uploadCompact(FrameContext& ctx);
-    void uploadTexture3d(FrameContext& ctx);
-    void uploadHeadersOnly();
+    void uploadTexture3d(FrameContext& ctx, bool headersToo);
+    double uploadHeadersOnly();   // returns the staging wait (ms)
     void refine(FrameContext& ctx, uint32_t depthMode);
 
     ScenePasses mPasses;
@@ -63,14 +66,14 @@ private:
     // compact layout
     gl::DynamicBuffer mHeaders{"tile headers (CPU lists)"};
     gl::DynamicBuffer mIndices{"tile light indices (CPU lists)"};
-    std::vector<gpu::GpuTileHeader> mHeaderData;
-    std::vector<uint32_t> mPacked;
+    size_t mPackedRefs = 0;   // refs in mIndices (the refined lists get as many slots)
     // texture3d layout
     gl::Texture mTex3d;
     int mTexW = 0, mTexH = 0, mTexD = 0;
     bool mTex16 = true;
     std::vector<uint16_t> mTex16Data;
     std::vector<uint32_t> mTex32Data;
+    gl::UploadRing mTexStaging{"tile lists 3D texture (staging)"};
     GLint mMax3d = 2048;
     bool mLastTex3d = false;
     // depth bounds: the per-tile depth, the refinement and its lists (same offsets as mHeaders')

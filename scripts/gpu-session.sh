@@ -31,6 +31,10 @@
 #   S: session 16 (< 270 s): the binning tests and the refined-rows / goal benchmarks on the host's
 #      CPU, Sponza at 256 / 1024 lights x the renderers (the bar) at HEAD, and tiled-cpu there with
 #      each CPU tiler and row refinement on / off (the binning's share of a frame)
+#   U: session 17 (< 300 s): the staged uploads (gl::UploadRing): gpurun/gl_tests' upload and
+#      tiled-cpu tests on the GPU, then tiled-cpu (both layouts, depth bounds off / bitmask) and
+#      CPU-built clustered lists in Sponza at 1024 / 4096 lights, alternated twice between
+#      gpurun/tilelab-headless-old (the uploads by glNamedBufferSubData) and this build
 #   C: the goals only, for a short call (< 300 s): tiled-gpu / atomic / cpu culling at 1k..1M lights
 #      (atrium, depth bounds off), clustered vs tiled-gpu (atrium), the renderers at 2000 lights
 #      (atrium, MSAA 1/4, transparency on/off), 1M lights in the atrium, bench_binning, 3k-frame soak
@@ -219,6 +223,21 @@ case "$STAGE" in
     sweep 70 sponza-cpu assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=256,1024,4096 \
       --sweep-axis renderer=tiled-cpu --sweep-axis cpu_tiler=thesis,fast --sweep-axis row_spans=false,true \
       --sweep-axis depth_bounds=off,bitmask --sweep-axis msaa=1 --sweep-axis transparency=false
+    ;;
+  U)
+    timeout 90 gpurun/gl_tests --gtest_filter='GlUpload*:TiledCpu*:GlContext.Device*' > "$OUT/gl_tests.txt" 2>&1
+    echo "gl_tests: rc=$?" >> "$OUT/log.txt"; pack
+    for r in 1 2; do
+      for b in old new; do
+        BIN=gpurun/tilelab-headless; [ $b = old ] && BIN=gpurun/tilelab-headless-old
+        sweep 45 "upload-$b-round$r" assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=1024,4096 \
+          --sweep-axis renderer=tiled-cpu --sweep-axis cpu_layout=compact,texture3d --sweep-axis depth_bounds=off,bitmask \
+          --sweep-axis msaa=1 --sweep-axis transparency=false
+        sweep 25 "upload-clustered-$b-round$r" assets/sweeps/gpu-renderers.json --sweep-axis scene=$SPONZA --sweep-axis lights=1024,4096 \
+          --sweep-axis renderer=clustered --sweep-axis cluster_builder=cpu --sweep-axis msaa=1 --sweep-axis transparency=false
+      done
+    done
+    BIN=gpurun/tilelab-headless
     ;;
   C)
     sweep 45 clustered assets/sweeps/gpu-clustered.json --sweep-axis depth_bounds=off,bitmask --sweep-axis lights=1024,4096,16384

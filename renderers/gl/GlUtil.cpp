@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstring>
 
 namespace tl::gl {
@@ -141,13 +142,84 @@ void DynamicBuffer::reserve(size_t bytes) {
 }
 
 size_t DynamicBuffer::upload(const void* data, size_t bytes) {
+    if (!bytes) return 0;
+    std::memcpy(map(bytes), data, bytes);
+    return commit(bytes);
+}
+
+void* DynamicBuffer::map(size_t bytes) {
+    bytes = std::max<size_t>(bytes, 16);
+    void* p = mStaging.begin(bytes);
+    mFallback = !p;
+    if (p) return p;
+    // No staging memory (a mapping the implementation refused): a client copy, uploaded by
+    // glNamedBufferSubData at commit().
+    mClientCopy.resize(std::max(mClientCopy.size(), bytes));
+    return mClientCopy.data();
+}
+
+size_t DynamicBuffer::commit(size_t bytes) {
     reserve(bytes);
-    if (bytes) {
-        // Orphan-free streaming: invalidate then write; the driver renames storage if in use.
-        glInvalidateBufferSubData(mBuffer.id(), 0, GLsizeiptr(bytes));
-        glNamedBufferSubData(mBuffer.id(), 0, GLsizeiptr(bytes), data);
-    }
+    if (bytes && mFallback) glNamedBufferSubData(mBuffer.id(), 0, GLsizeiptr(bytes), mClientCopy.data());
+    else if (bytes) glCopyNamedBufferSubData(mStaging.buffer(), mBuffer.id(), 0, 0, GLsizeiptr(bytes));
+    if (!mFallback) mStaging.end();
     return bytes;
+}
+
+double uploadThrough(UploadRing& ring, GLuint dst, const void* data, size_t bytes) {
+    if (!bytes) return 0.0;
+    if (void* p = ring.begin(bytes)) {
+        std::memcpy(p, data, bytes);
+        glCopyNamedBufferSubData(ring.buffer(), dst, 0, 0, GLsizeiptr(bytes));
+        ring.end();
+        return ring.waitMs();
+    }
+    glNamedBufferSubData(dst, 0, GLsizeiptr(bytes), data);
+    return 0.0;
+}
+
+UploadRing::~UploadRing() {
+    for (Slot& s : mSlots)
+        if (s.fence) glDeleteSync(s.fence);
+}
+
+void* UploadRing::begin(size_t bytes) {
+    mOpen = mNext;
+    mNext = (mNext + 1) % SLOTS;
+    Slot& s = mSlots[mOpen];
+    mWaitMs = 0;
+    bool fresh = !s.buffer || s.bytes < bytes;
+    if (s.fence) {
+        auto t0 = std::chrono::steady_clock::now();
+        for (;;) {
+            // 100 ms a try, up to 10 s: a GPU that never signals (a lost context) gets a fresh
+            // slot instead of a hung app (the old buffer stays alive in the GL while in use).
+            GLenum st = glClientWaitSync(s.fence, GL_SYNC_FLUSH_COMMANDS_BIT, 100'000'000);
+            double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            if (st == GL_ALREADY_SIGNALED || st == GL_CONDITION_SATISFIED) { mWaitMs = ms; break; }
+            if (st == GL_WAIT_FAILED || ms > 10000.0) { mWaitMs = ms; fresh = true; break; }
+        }
+        glDeleteSync(s.fence);
+        s.fence = nullptr;
+    }
+    if (fresh) {
+        size_t cap = std::max<size_t>({bytes, s.bytes + s.bytes / 2, 65536});
+        const GLbitfield flags = GL_MAP_WRITE_BIT | GL_MAP_PERSISTENT_BIT | GL_MAP_COHERENT_BIT;
+        s.buffer = makeBuffer(mName + " slot " + std::to_string(mOpen), cap, nullptr, flags);
+        s.ptr = glMapNamedBufferRange(s.buffer.id(), 0, GLsizeiptr(cap), flags);
+        s.bytes = s.ptr ? cap : 0;
+        if (!s.ptr) s.buffer = Buffer();   // out of memory: the caller falls back (nullptr)
+    }
+    return s.ptr;
+}
+
+void UploadRing::end() {
+    if (mOpen < 0) return;
+    Slot& s = mSlots[mOpen];
+    s.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    const std::string n = mName + " fence";
+    glObjectPtrLabel(s.fence, GLsizei(n.size()), n.c_str());
+    mOpen = -1;
 }
 
 void GpuTimer::begin(uint64_t frame) {

@@ -77,21 +77,63 @@ void readListHeaders(GLuint headers, GLuint indices, size_t indexBytes, uint32_t
 // Live-object counter (all Handles): the soak test checks it stays flat.
 int liveGlObjects();
 
-// A growable GPU buffer (immutable storage re-created when too small, uploads via
-// glNamedBufferSubData which drivers pipeline without a stall for fresh ranges).
+// Host -> GPU streaming without stalls: a ring of persistently mapped, coherent, write-only
+// staging buffers, one per frame in flight (SLOTS). begin(bytes) takes the next slot, waiting
+// first for the fence of the commands that read it SLOTS frames ago -- time the GPU ran behind,
+// not upload work, reported by waitMs() -- and growing it (a new buffer; the GL keeps the old one
+// until the GPU is done with it) when it is too small; the caller writes its bytes, issues the
+// commands that read the slot (buffer(), from offset 0: a buffer copy, a PBO texture upload) and
+// calls end(), which fences them. begin() returns nullptr if the implementation cannot map the
+// memory (then the caller uploads from client memory and need not call end()).
+class UploadRing {
+public:
+    static constexpr int SLOTS = 3;
+    explicit UploadRing(std::string name) : mName(std::move(name)) {}
+    ~UploadRing();
+    UploadRing(const UploadRing&) = delete;
+    UploadRing& operator=(const UploadRing&) = delete;
+    void* begin(size_t bytes);
+    GLuint buffer() const { return mSlots[mOpen < 0 ? 0 : mOpen].buffer.id(); }
+    void end();
+    double waitMs() const { return mWaitMs; }   // of the last begin()
+
+private:
+    struct Slot { Buffer buffer; void* ptr = nullptr; size_t bytes = 0; GLsync fence = nullptr; };
+    std::string mName;
+    std::array<Slot, SLOTS> mSlots;
+    int mNext = 0, mOpen = -1;
+    double mWaitMs = 0;
+};
+
+// Uploads 'bytes' of data into dst (from offset 0) through ring: a staging slot, then a GPU copy
+// (glNamedBufferSubData where the ring cannot map). Returns the ring's wait (ms).
+double uploadThrough(UploadRing& ring, GLuint dst, const void* data, size_t bytes);
+
+// A growable GPU buffer (immutable device storage re-created when too small), written through
+// its own UploadRing: the bytes go into a mapped staging slot and a GPU copy moves them into the
+// buffer, so the CPU never waits for the GPU to finish reading the last frame's contents (it
+// waits only when the GPU is a whole ring behind: waitMs()).
 class DynamicBuffer {
 public:
-    explicit DynamicBuffer(std::string name = "buffer") : mName(std::move(name)) {}
+    explicit DynamicBuffer(std::string name = "buffer") : mName(std::move(name)), mStaging(mName + " (staging)") {}
     // Makes room for 'bytes' (grows by 1.5x), uploads data. Returns bytes uploaded.
     size_t upload(const void* data, size_t bytes);
+    // The same in two steps, for writers that fill the staging memory themselves: map(bytes)
+    // returns it (at least 'bytes' long), commit(bytes) copies its first 'bytes' into the buffer.
+    void* map(size_t bytes);
+    size_t commit(size_t bytes);
     void reserve(size_t bytes);
     GLuint id() const { return mBuffer.id(); }
     size_t capacity() const { return mCapacity; }
+    double waitMs() const { return mStaging.waitMs(); }
 
 private:
     std::string mName;
     Buffer mBuffer;
     size_t mCapacity = 0;
+    UploadRing mStaging;
+    bool mFallback = false;
+    std::vector<unsigned char> mClientCopy;
 };
 
 // Delayed GPU -> CPU readback without stalls: a ring of small client-storage buffers, each filled
