@@ -240,6 +240,9 @@ UiRequests drawLabUi(Settings& s, UiState& st, const std::vector<const FrameStat
         if (!std::isnan(l.tileMemoryBytes) || !std::isnan(l.uploadBytes))
             ImGui::Text("tile structures %.2f MiB   uploaded %.2f MiB/frame", std::isnan(l.tileMemoryBytes) ? 0.0 : l.tileMemoryBytes / 1048576.0,
                         std::isnan(l.uploadBytes) ? 0.0 : l.uploadBytes / 1048576.0);
+        double waitMs = meanOf(recent, &FrameStats::uploadWaitMs);
+        if (waitMs >= 0.05)   // the uploads waited for staging slots: the GPU runs 3 frames behind
+            ImGui::TextDisabled("uploads waited %.2f ms/frame for the GPU (3 frames behind)", waitMs);
         if (!std::isnan(l.saturatedTiles))
             ImGui::TextColored(l.droppedRefs > 0 ? ImVec4(1, 0.4f, 0.3f, 1) : ImVec4(0.6f, 0.9f, 0.6f, 1),
                                "saturated tiles %.0f   dropped light refs %.0f", l.saturatedTiles, l.droppedRefs);
