@@ -85,14 +85,60 @@ GpuScene::GpuScene(const SceneData& s) : mData(&s) {
         const Primitive& p = s.primitives[db.primitive];
         if (p.indexCount == 0 || db.instanceCount == 0) continue;
         Aabb wb;
+        bool blend = s.materials[p.material].alphaMode == AlphaMode::Blend;
         for (uint32_t i = 0; i < db.instanceCount; ++i) wb.extend(p.localBounds.transformed(s.instances[db.firstInstance + i]));
         Batch b{p.firstIndex, p.indexCount, db.firstInstance, db.instanceCount, p.baseVertex, p.material, wb.center()};
-        bool blend = s.materials[p.material].alphaMode == AlphaMode::Blend;
         (blend ? mTransparent : mOpaque).push_back(b);
         if (blend) mTransparentBounds.extend(wb);
     }
+    transparentPieces(s);
     // Opaque: group by material to cut state changes.
     std::stable_sort(mOpaque.begin(), mOpaque.end(), [](const Batch& a, const Batch& b) { return a.material < b.material; });
+}
+
+// World boxes of the transparent geometry, for where transparent surfaces may show (tiled-cpu's
+// importance): the triangles binned by centroid into a grid over their bounds (32 cells on the
+// longest axis, coarser while more than MAX_PIECES cells are occupied), one box per occupied
+// cell, the union of its triangles' boxes -- tight around banners and panes whatever the
+// triangles' order. Geometry of more than 2^22 triangles: the whole set's box.
+void GpuScene::transparentPieces(const SceneData& s) {
+    constexpr size_t MAX_PIECES = 4096;
+    uint64_t tris = 0;
+    for (const Batch& b : mTransparent) tris += uint64_t(b.indexCount / 3) * b.instanceCount;
+    if (tris == 0 || !mTransparentBounds.valid()) return;
+    if (tris > (1u << 22)) { mTransparentBoxes.assign(1, mTransparentBounds); return; }
+    auto forEachTriangle = [&](auto&& fn) {
+        for (const Batch& b : mTransparent)
+            for (uint32_t i = 0; i < b.instanceCount; ++i) {
+                const glm::mat4& m = s.instances[b.firstInstance + i];
+                for (uint64_t t = 0; t < b.indexCount / 3; ++t) {
+                    Aabb tri;
+                    for (int k = 0; k < 3; ++k) {
+                        const int64_t v = int64_t(s.indices[b.firstIndex + t * 3 + uint64_t(k)]) + b.baseVertex;
+                        if (v >= 0 && uint64_t(v) < s.vertices.size()) tri.extend(glm::vec3(m * glm::vec4(s.vertices[size_t(v)].position, 1.0f)));
+                    }
+                    if (tri.valid()) fn(tri);
+                }
+            }
+    };
+    const glm::vec3 lo = mTransparentBounds.min, size = glm::max(mTransparentBounds.size(), glm::vec3(1e-6f));
+    const float longest = std::max({size.x, size.y, size.z});
+    for (int res = 32; res >= 1; res /= 2) {
+        const glm::ivec3 n = glm::max(glm::ivec3(glm::ceil(size / longest * float(res))), glm::ivec3(1));
+        std::vector<Aabb> cells(size_t(n.x) * n.y * n.z);
+        size_t used = 0;
+        forEachTriangle([&](const Aabb& t) {
+            const glm::ivec3 c = glm::clamp(glm::ivec3((t.center() - lo) / size * glm::vec3(n)), glm::ivec3(0), n - 1);
+            Aabb& cell = cells[(size_t(c.z) * n.y + c.y) * n.x + c.x];
+            used += !cell.valid();
+            cell.extend(t);
+        });
+        if (used > MAX_PIECES && res > 1) continue;
+        mTransparentBoxes.clear();
+        for (const Aabb& c : cells)
+            if (c.valid()) mTransparentBoxes.push_back(c);
+        return;
+    }
 }
 
 void GpuScene::drawBatch(const Batch& b) const {

@@ -25,6 +25,9 @@ public:
     void draw(DrawClass cls, const glm::vec3& eye) const;
     bool hasTransparent() const { return !mTransparent.empty(); }
     const Aabb& transparentBounds() const { return mTransparentBounds; }   // world space, of every transparent batch
+    // World boxes of the transparent triangles in pieces of a few consecutive triangles (<= 4096
+    // pieces; more triangles: larger pieces), for where transparent surfaces may show.
+    const std::vector<Aabb>& transparentBoxes() const { return mTransparentBoxes; }
     const SceneData& data() const { return *mData; }
     uint64_t gpuBytes() const { return mBytes; }
 
@@ -36,6 +39,7 @@ private:
         glm::vec3 center;  // world-space centre for sorting
     };
     void drawBatch(const Batch& b) const;
+    void transparentPieces(const SceneData& s);
 
     const SceneData* mData;
     gl::VertexArray mVao;
@@ -44,6 +48,7 @@ private:
     gl::Texture mWhite;
     std::vector<Batch> mOpaque, mTransparent;
     Aabb mTransparentBounds;
+    std::vector<Aabb> mTransparentBoxes;
     std::vector<GLuint> mMaterialBase, mMaterialNormal;
     std::vector<bool> mMaterialCull;
     uint64_t mBytes = 0;

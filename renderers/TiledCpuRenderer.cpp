@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cfloat>
 #include <cstring>
 
 #include "gpu_shared.h"
@@ -56,8 +57,13 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
     o.refineRows = s.rowSpans;
     mBinner.setOptions(o);
     binning::TileGrid grid = binning::TileGrid::make(uint32_t(ctx.targets.width()), uint32_t(ctx.targets.height()), uint32_t(s.tileSize));
+    // Importance: the tiles' depth ranges of the newest frame the GPU has finished (1-3 frames
+    // late, never waited for), so full tiles keep the lights that reach their surfaces.
+    std::span<const glm::vec2> depth;
+    if (o.overflow == binning::OverflowPolicy::Importance) depth = lastTileDepth(ctx, grid);
+    else mDepthReadback.collect([](const std::vector<uint32_t>&, const gl::ReadbackRing::Tags&) {});
     auto t0 = Clock::now();
-    mBinner.bin(ctx.lightsWorld, ctx.view, ctx.proj, grid, mLists);
+    mBinner.bin(ctx.lightsWorld, ctx.view, ctx.proj, grid, mLists, depth);
     ctx.stats.cpuTilingMs = msSince(t0);
     ctx.stats.cpuTilingThreads = mBinner.lastThreads();
     ctx.stats.visibleLights = mLists.visibleLights;
@@ -155,6 +161,75 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
     ctx.stats.tileMemoryBytes = double(bytes);
 }
 
+std::span<const glm::vec2> TiledCpuRenderer::lastTileDepth(const FrameContext& ctx, const binning::TileGrid& grid) {
+    const gl::ReadbackRing::Tags want{grid.tilesX, grid.tilesY, grid.tileSize, grid.width};
+    mDepthReadback.collect([&](const std::vector<uint32_t>& words, const gl::ReadbackRing::Tags& tags) {
+        if (tags != want || words.size() < size_t(grid.tileCount()) * 4) return;
+        mOpaqueDepth.resize(grid.tileCount());
+        for (size_t t = 0; t < mOpaqueDepth.size(); ++t) {
+            std::memcpy(&mOpaqueDepth[t].x, &words[t * 4], 4);
+            std::memcpy(&mOpaqueDepth[t].y, &words[t * 4 + 1], 4);
+        }
+        mOpaqueDepthTags = tags;
+    });
+    if (mOpaqueDepthTags != want || mOpaqueDepth.size() != grid.tileCount()) return {};
+    mBinDepth = mOpaqueDepth;
+    if (!ctx.settings.transparency || !ctx.scene.hasTransparent()) return mBinDepth;
+    // The CPU lists light the transparent surfaces too, which lie in front of the opaque ones:
+    // where a transparent instance's box may show (its screen rect in this frame's view, a tile
+    // wider), a tile's range reaches forward to the box's nearest view distance (over no opaque
+    // surface it is the boxes' range).
+    const float S = float(grid.tileSize), nearD = ctx.proj[3][2] / (ctx.proj[2][2] - 1.0f);   // (GL perspective)
+    for (const Aabb& tb : ctx.scene.transparentBoxes()) {
+        // The piece's box in view space (the 8 corners' bounds), cut to the part at or beyond the
+        // near plane, projected: a conservative screen rect and view-distance range.
+        glm::vec3 lo(FLT_MAX), hi(-FLT_MAX);
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec3 p((c & 1) ? tb.max.x : tb.min.x, (c & 2) ? tb.max.y : tb.min.y, (c & 4) ? tb.max.z : tb.min.z);
+            const glm::vec3 v(ctx.view * glm::vec4(p, 1.0f));
+            lo = glm::min(lo, v), hi = glm::max(hi, v);
+        }
+        const float dLo = std::max(-hi.z, nearD), dHi = -lo.z;
+        if (dHi < nearD) continue;   // wholly in front of the near plane (behind the eye)
+        hi.z = std::min(hi.z, -nearD);
+        float x0 = FLT_MAX, y0 = FLT_MAX, x1 = -FLT_MAX, y1 = -FLT_MAX;
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec4 q = ctx.proj * glm::vec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0f);
+            x0 = std::min(x0, q.x / q.w), x1 = std::max(x1, q.x / q.w), y0 = std::min(y0, q.y / q.w), y1 = std::max(y1, q.y / q.w);
+        }
+        // NDC -> pixels -> tiles, widened by a tile; a rect off screen is empty
+        auto tileOf = [&](float ndc, uint32_t px) { return int(std::floor(std::clamp((ndc * 0.5f + 0.5f) * float(px) / S, -2.0f, 65536.0f))); };
+        const int tx0 = std::max(0, tileOf(x0, grid.width) - 1), tx1 = std::min(int(grid.tilesX) - 1, tileOf(x1, grid.width) + 1);
+        const int ty0 = std::max(0, tileOf(y0, grid.height) - 1), ty1 = std::min(int(grid.tilesY) - 1, tileOf(y1, grid.height) + 1);
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) {
+                glm::vec2& z = mBinDepth[grid.index(uint32_t(tx), uint32_t(ty))];
+                const glm::vec2 o = mOpaqueDepth[grid.index(uint32_t(tx), uint32_t(ty))];
+                if (o.x > o.y) z = glm::vec2(std::min(z.x, dLo), std::max(z.y, dHi));   // no opaque surface
+                else if (dLo <= o.y) z.x = std::min(z.x, dLo);   // (a piece behind the opaque surface is hidden)
+            }
+    }
+    return mBinDepth;
+}
+
+// Importance (drop / unbounded do not use it): this frame's tile depth ranges (the refinement's
+// when depth bounds are on, else a min/max pass of their own) into the readback ring, for the
+// binning of a later frame.
+void TiledCpuRenderer::readBackTileDepth(FrameContext& ctx, bool refined) {
+    const binning::TileGrid& grid = mLists.grid;
+    if (!refined) {
+        gl::DebugGroup g("tile depth ranges for the importance of later frames");
+        if (mTimeRefinement) ctx.timers.tiling.begin(ctx.frameIndex);
+        mTileDepth.run(ctx, grid, TL_DEPTHB_MINMAX);
+        if (mTimeRefinement) ctx.timers.tiling.end();
+        ctx.stats.tileMemoryBytes += double(mTileDepth.bytes());
+    }
+    const size_t bytes = size_t(grid.tileCount()) * 16;
+    GLuint slot = mDepthReadback.begin(bytes, {grid.tilesX, grid.tilesY, grid.tileSize, grid.width});
+    glCopyNamedBufferSubData(mTileDepth.buffer(), slot, 0, 0, GLsizeiptr(bytes));
+    mDepthReadback.end();
+}
+
 GLuint TiledCpuRenderer::tileHeaderBuffer() const {
     // The texture3d layout uploads no headers; the compact headers are kept current for
     // overlays either way (cheap: 16 bytes a tile). With depth bounds: the refined lists.
@@ -231,8 +306,9 @@ void TiledCpuRenderer::render(FrameContext& ctx) {
     beginScenePasses(ctx);
     mPasses.depthPrepass(ctx);
     std::function<void()> transparent;
+    if (refined) refine(ctx, depthMode);
+    if (mLists.policy == binning::OverflowPolicy::Importance) readBackTileDepth(ctx, refined);
     if (refined) {
-        refine(ctx, depthMode);
         // The refined lists hold the lights near the opaque depth: the transparent draws read
         // the CPU lists, valid for any surface.
         transparent = [this] {

@@ -23,6 +23,11 @@
 // lights, saturation) stay the CPU lists', the overlays and tileLists() show the refined ones.
 // The tile depth caps the CPU lists, before the depth test (tiled-gpu caps after it): the CPU
 // lists stay bounded (tiles x depth), and what they drop is reported as dropped.
+// Importance (--overflow importance): the binning scores a light 0 in a tile whose surfaces its
+// depth interval misses, by the tile depth ranges of the newest frame the GPU has finished (the
+// refinement's, or a min/max pass of their own, copied into a ReadbackRing: never a stall), with
+// transparency widened per tile to the transparent geometry that may show there (its boxes in
+// this frame's view). Until the first readback arrives (or after a change of grid) it has none.
 #pragma once
 #include "CpuBinner.h"
 #include "Renderer.h"
@@ -58,6 +63,9 @@ private:
     void uploadTexture3d(FrameContext& ctx, bool headersToo);
     double uploadHeadersOnly();   // returns the staging wait (ms)
     void refine(FrameContext& ctx, uint32_t depthMode);
+    // Importance: the newest finished readback's tile depth ranges, widened for transparent surfaces.
+    std::span<const glm::vec2> lastTileDepth(const FrameContext& ctx, const binning::TileGrid& grid);
+    void readBackTileDepth(FrameContext& ctx, bool refined);
 
     ScenePasses mPasses;
     gl::Program mShadeCompact, mShadeTex3d;
@@ -85,6 +93,10 @@ private:
     bool mTimeRefinement = true;   // the last frame shaded its opaque surfaces with refined lists
     mutable binning::TileLists mRefinedLists;   // tileLists()' readback of them
     mutable bool mRefinedListsValid = false;
+    // importance: tile depth ranges read back a few frames late (tags: tilesX, tilesY, S, W)
+    gl::ReadbackRing mDepthReadback{"tiled-cpu: tile depth ranges readback (importance)"};
+    std::vector<glm::vec2> mOpaqueDepth, mBinDepth;
+    gl::ReadbackRing::Tags mOpaqueDepthTags{};
 };
 
 }  // namespace tl

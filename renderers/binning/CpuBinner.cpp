@@ -208,6 +208,7 @@ struct FrameCtx {
     BoundsMethod method = BoundsMethod::Sphere;
     bool refine = false;   // refineRows && method == Sphere
     uint32_t depth = 1;
+    const glm::vec2* tileDepth = nullptr;   // Importance: per tile [zmin, zmax] view distance, or none
     std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
     // refine: tl_screenLineSlope (k, q) of row boundary j (y = min(jS, H)), as arrays (4- / 8-line
     // vector loads), 7 padding lines past the last (k 0, q 1)
@@ -361,12 +362,23 @@ inline RowSpan rowSpan(const LightRec& l, uint32_t ty, const FrameCtx& f, LineSp
     return rowSpanWith(l, ty, f, [&](uint32_t line) { return spanOnLine(l, line, f, cache); });
 }
 
-inline float tileImportance(const LightRec& l, const RowSpan& s, uint32_t tx, uint32_t ty, const TileGrid& g)
+// With the tiles' depth ranges (bin()'s tileDepth, e.g. last frame's opaque depth): a light whose
+// view-depth interval (padded as the GPU's depth test) misses the tile's range scores 0, so where
+// the tile overflows the lights that reach its surfaces are kept first (it is still kept if there
+// is room: a stale range only reorders).
+inline float tileImportance(const LightRec& l, const RowSpan& s, uint32_t tx, uint32_t ty, const FrameCtx& f)
 {
+    const TileGrid& g = f.grid;
     const glm::vec4 t = g.tilePixelRect(tx, ty);
     const float ox = std::max(0.0f, std::min(s.x1, t.z) - std::max(s.x0, t.x)) / (t.z - t.x);
     const float oy = std::max(0.0f, std::min(l.rect.w, t.w) - std::max(l.rect.y, t.y)) / (t.w - t.y);
-    return ox * oy * l.weight;
+    float reach = 1.0f;
+    if (f.tileDepth) {
+        const glm::vec2 z = f.tileDepth[g.index(tx, ty)];
+        const float d = -l.center.z, pad = TILE_DEPTH_PAD * (std::fabs(d) + l.radius);
+        reach = (z.x > z.y || d + l.radius + pad < z.x || d - l.radius - pad > z.y) ? 0.0f : 1.0f;
+    }
+    return ox * oy * l.weight * reach;
 }
 
 // ---- 3 Selection (Importance) -----------------------------------------------------------
@@ -1567,7 +1579,7 @@ void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCt
                         ++out.count[t];
                     } else {
                         const float imp = policy == OverflowPolicy::Importance
-                                              ? tileImportance(l, rs, uint32_t(tx), uint32_t(ty), g) : 0.0f;
+                                              ? tileImportance(l, rs, uint32_t(tx), uint32_t(ty), f) : 0.0f;
                         cand[candOffset[t] + candCursor[t]++] = {id, imp};
                     }
                 }
@@ -1660,7 +1672,7 @@ void CpuBinner::Impl::processRow(uint32_t row, Scratch& s, const FrameCtx& f, Ti
             const RowSpan& rs = s.spans[e - e0];
             const LightRec& l = recs[rowList[e]];
             for (int x = rs.tx0; x <= rs.tx1; ++x)
-                s.cand[s.off[x] + s.cur[x]++] = {l.id, tileImportance(l, rs, uint32_t(x), row, f.grid)};
+                s.cand[s.off[x] + s.cur[x]++] = {l.id, tileImportance(l, rs, uint32_t(x), row, f)};
         }
         uint32_t* indices = out.indices.data() + size_t(base) * depth;
         for (uint32_t x = 0; x < n; ++x) {
@@ -2738,7 +2750,7 @@ int CpuBinner::threadCount() const { return mImpl->resolvedThreads(); }
 int CpuBinner::lastThreads() const { return mImpl->options.variant == CpuTilerVariant::Thesis ? 1 : mImpl->lastThreads; }
 
 void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
-                    const TileGrid& grid, TileLists& out)
+                    const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth)
 {
     const auto start = std::chrono::steady_clock::now();
     assert(grid.tileCount() > 0 && grid.tilesX < 32768 && grid.tilesY < 32768);
@@ -2748,6 +2760,7 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     f.method = mImpl->options.bounds;
     f.refine = mImpl->options.refineRows && f.method == BoundsMethod::Sphere;
     f.depth = std::max(1u, mImpl->options.tileDepth);
+    if (tileDepth.size() == grid.tileCount()) f.tileDepth = tileDepth.data();
     const glm::mat4& p = f.view.proj;
     const glm::vec4 r0 = gpu::tl_projRow(p, 0), r1 = gpu::tl_projRow(p, 1), r2 = gpu::tl_projRow(p, 2),
                     r3 = gpu::tl_projRow(p, 3);

@@ -78,7 +78,9 @@
 //             (Unbounded adds a prefix sum over tiles and a fill pass.)
 //
 // Importance of light L for tile T (Importance policy):
-//   coverage of T by L's rect in that row (overlap area / tile area) * r / max(|c|, near).
+//   coverage of T by L's rect in that row (overlap area / tile area) * r / max(|c|, near),
+//   times 0 where bin()'s tileDepth says L's depth interval misses T's surfaces.
+
 #pragma once
 
 #include <cstdint>
@@ -88,12 +90,17 @@
 #include <string_view>
 
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
 #include "ScreenBounds.h"
 #include "TileGrid.h"
 
 namespace tl::binning {
+
+// Padding of a light's depth interval against bin()'s tileDepth (relative to |d| + r): the GPU's
+// TL_DEPTH_PAD (tile_cull_common.glsl).
+constexpr float TILE_DEPTH_PAD = 2e-3f;
 
 enum class CpuTilerVariant {
     Thesis,  // single-threaded, faithful loop order of the thesis
@@ -128,8 +135,12 @@ public:
     const BinningOptions& options() const;
 
     // Fills `out` (its buffers are reused: keep the same TileLists across frames).
+    // tileDepth (Importance only; ignored unless it has grid.tileCount() entries): each tile's
+    // view-distance range [zmin, zmax] of the surfaces it shows (zmin > zmax: none), e.g. last
+    // frame's; a light whose depth interval misses it scores 0, so full tiles keep the lights that
+    // reach their surfaces first. It only reorders: which lights a tile may list is unchanged.
     void bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
-             const TileGrid& grid, TileLists& out);
+             const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth = {});
 
     double lastMs() const;       // wall time of the last bin() call
     int threadCount() const;     // threads the Fast variant may use (the pool's size)

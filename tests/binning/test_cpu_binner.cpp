@@ -27,12 +27,12 @@ const Config CONFIGS[] = {{BoundsMethod::Sphere, true, "sphere+rows"},
                           {BoundsMethod::AabbCorners, false, "aabb-corners"},
                           {BoundsMethod::NaiveCorners, false, "naive-corners"}};
 
-TileLists binScene(const Scene& s, const TileGrid& g, BinningOptions o)
+TileLists binScene(const Scene& s, const TileGrid& g, BinningOptions o, std::span<const glm::vec2> tileDepth = {})
 {
     CpuBinner b;
     b.setOptions(o);
     TileLists out;
-    b.bin(s.lights, s.view, s.proj, g, out);
+    b.bin(s.lights, s.view, s.proj, g, out, tileDepth);
     return out;
 }
 
@@ -303,6 +303,49 @@ TEST(CpuBinnerPolicies, ImportanceKeepsBiggestContributors)
         EXPECT_EQ(std::vector<uint32_t>(kept.begin(), kept.end()), (std::vector<uint32_t>{16, 17, 18, 19}));
         const auto first = drop.list(tile);
         EXPECT_EQ(std::vector<uint32_t>(first.begin(), first.end()), (std::vector<uint32_t>{0, 1, 2, 3}));
+    }
+    // With the tiles' depth ranges (a wall at 39.5-41 m behind the centre): the near lights reach
+    // no surface there and score 0, so four far ones are kept (the best covering of them, the same
+    // for both variants); with the wall at 6 m the near ones again. A range no light reaches (or
+    // an empty one): all tie, lowest ids, as drop. A span of the wrong size is ignored.
+    auto keptWith = [&](CpuTilerVariant v, std::span<const glm::vec2> depth) {
+        const TileLists l = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Importance, v, 4), depth);
+        const auto k = l.list(tile);
+        EXPECT_EQ(l.dropped[tile], 16u);
+        return std::vector<uint32_t>(k.begin(), k.end());
+    };
+    auto everywhere = [&](glm::vec2 z) { return std::vector<glm::vec2>(g.tileCount(), z); };
+    const auto farWall = everywhere({39.5f, 41.0f});
+    const std::vector<uint32_t> far = keptWith(CpuTilerVariant::Thesis, farWall);
+    ASSERT_EQ(far.size(), 4u);
+    EXPECT_LT(far.back(), 16u) << "a near light kept where only the far ones reach the wall";
+    EXPECT_EQ(keptWith(CpuTilerVariant::Fast, farWall), far);
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        EXPECT_EQ(keptWith(v, everywhere({5.5f, 6.5f})), (std::vector<uint32_t>{16, 17, 18, 19})) << toString(v);
+        EXPECT_EQ(keptWith(v, everywhere({100.0f, 120.0f})), (std::vector<uint32_t>{0, 1, 2, 3})) << toString(v);
+        EXPECT_EQ(keptWith(v, everywhere({2.0f, 3.0f})), (std::vector<uint32_t>{0, 1, 2, 3})) << toString(v);   // all behind it
+        EXPECT_EQ(keptWith(v, everywhere({1.0f, -1.0f})), (std::vector<uint32_t>{0, 1, 2, 3})) << toString(v);
+        EXPECT_EQ(keptWith(v, std::vector<glm::vec2>(3, glm::vec2(39.5f, 41.0f))), (std::vector<uint32_t>{16, 17, 18, 19}));
+    }
+    // On random scenes with random depth ranges: thesis and fast keep the same lights.
+    {
+        const TileGrid g3 = TileGrid::make(640, 360, 16);
+        const Scene r = test::randomScene(11, g3, 300);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<float> u(0.0f, 40.0f);
+        std::vector<glm::vec2> depth(g3.tileCount());
+        for (glm::vec2& z : depth) { const float a = u(rng), b = u(rng); z = glm::vec2(std::min(a, b), std::max(a, b)); }
+        const TileLists a = binScene(r, g3, opts(BoundsMethod::Sphere, OverflowPolicy::Importance, CpuTilerVariant::Thesis, 3), depth);
+        const TileLists b = binScene(r, g3, opts(BoundsMethod::Sphere, OverflowPolicy::Importance, CpuTilerVariant::Fast, 3), depth);
+        const TileLists plain = binScene(r, g3, opts(BoundsMethod::Sphere, OverflowPolicy::Importance, CpuTilerVariant::Fast, 3));
+        ASSERT_GT(a.droppedRefs(), 0u);
+        bool differs = false;
+        for (uint32_t t = 0; t < g3.tileCount(); ++t) {
+            ASSERT_TRUE(std::ranges::equal(a.list(t), b.list(t))) << "tile " << t;
+            ASSERT_EQ(a.dropped[t], b.dropped[t]);
+            differs |= !std::ranges::equal(a.list(t), plain.list(t));
+        }
+        EXPECT_TRUE(differs) << "the depth ranges changed no tile's choice";
     }
     // On random scenes the kept sets are subsets of the candidates, ascending, as many as fit.
     const TileGrid g2 = TileGrid::make(1000, 563, 16);

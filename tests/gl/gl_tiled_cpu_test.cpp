@@ -116,3 +116,36 @@ TEST(TiledCpu, RowSpansSettingNarrowsTheLists) {
     EXPECT_LT(rows.totalRefs(), rects.totalRefs()) << "the rows should narrow some lights in the room";
     EXPECT_EQ(test::diffImages(ref.image, t.lab.targets().readLdr(), 1).differing, 0);
 }
+
+// overflow importance learns the tiles' depth ranges from the frames before (read back without a
+// stall): in the atrium at tile depth 4 the first frame, without them, keeps the near lights that
+// light nothing (the image without lights); from the later frames on, full tiles keep the lights
+// that reach their surfaces (opaque, and the banners in front of them): far closer to forward
+// than drop's or the first frame's image, with transparency on and off.
+TEST(TiledCpu, ImportanceUsesEarlierFramesTileDepth) {
+    for (bool transparency : {true, false}) {
+        Settings s = base();
+        s.width = 320, s.height = 180, s.lights = 512;
+        s.transparency = transparency;
+        s.renderer = "forward";
+        const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
+        s.renderer = "tiled-cpu";
+        s.tileDepth = 4;
+        s.overflow = "drop";
+        const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
+        s.overflow = "importance";
+        test::TestLab t(s);
+        const std::vector<uint8_t> first = t.renderImage(1);
+        const std::vector<uint8_t> later = t.renderImage(3);
+        ASSERT_GT(t.lab.renderer().tileLists()->droppedRefs(), 0u) << "the test needs saturated tiles";
+        auto err = [&](const std::vector<uint8_t>& img) {
+            double e = 0;
+            for (size_t i = 0; i + 3 < img.size(); i += 4)
+                for (int c = 0; c < 3; ++c) e += std::abs(int(img[i + c]) - int(ref[i + c]));
+            return e / double(img.size() / 4 * 3);
+        };
+        const double eFirst = err(first), eLater = err(later), eDrop = err(drop);
+        EXPECT_LT(eLater, 0.7 * eFirst) << "transparency " << transparency << ": first " << eFirst << " later " << eLater;
+        EXPECT_LT(eLater, 0.85 * eDrop) << "transparency " << transparency << ": drop " << eDrop << " later " << eLater;
+    }
+}
