@@ -121,11 +121,13 @@ void Lab::regenerateLights() {
 void Lab::uploadLights() {
     mLightsWorld.resize(mLights.size());
     mGpuLights.resize(mLights.size());
+    mLightPower.resize(mLights.size());
     for (size_t i = 0; i < mLights.size(); ++i) {
         const Light& l = mLights[i];
         mLightsWorld[i] = glm::vec4(l.position, l.radius);
         mGpuLights[i].posRadius = mLightsWorld[i];
         mGpuLights[i].colorIntensity = glm::vec4(l.color, l.intensity * mSettings.lightIntensity);
+        mLightPower[i] = gpu::tl_lightPower(mGpuLights[i].colorIntensity);
     }
     mLightBuffer.upload(mGpuLights.data(), mGpuLights.size() * sizeof(gpu::GpuLight));
 }
@@ -208,7 +210,7 @@ void Lab::frame(double dt) {
     mHistory.push_back(rec);
     FrameStats& stats = mHistory.back().stats;
     FrameContext ctx{mSettings, *mGpuScene, mTargets, view, proj, mCamera.position, mFrameUbo.id(),
-                     mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, stats, mTimers};
+                     mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, stats, mTimers, mLightPower};
     mTimers.frame.begin(mFrame);
     mRenderer->render(ctx);
     if (lightsWaitMs > 0) stats.uploadWaitMs = (std::isnan(stats.uploadWaitMs) ? 0.0 : stats.uploadWaitMs) + lightsWaitMs;
@@ -249,7 +251,7 @@ void Lab::errorOverlay(FrameStats& stats, const glm::mat4& view, const glm::mat4
     mRefTargets.ensure(mSettings.width, mSettings.height, mSettings.msaa);
     FrameStats refStats;
     FrameContext rctx{mSettings, *mGpuScene, mRefTargets, view, proj, mCamera.position, mFrameUbo.id(),
-                      mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, refStats, mRefTimers};
+                      mLightBuffer.id(), uint32_t(mLights.size()), mLightsWorld, mFrame, refStats, mRefTimers, mLightPower};
     mReference->render(rctx);
     mRefTargets.resolveAndTonemap(mSettings.exposure);
     std::vector<uint8_t> img = mTargets.readLdr(), ref = mRefTargets.readLdr();

@@ -58,6 +58,7 @@ public:
     RenderTargets& targets() { return mTargets; }
     const std::vector<FrameRecord>& history() const { return mHistory; }
     const std::vector<glm::vec4>& lightsWorld() const { return mLightsWorld; }
+    const std::vector<float>& lightPower() const { return mLightPower; }   // gpu::tl_lightPower per light
     glm::mat4 viewMatrix() const;
     glm::mat4 projMatrix() const;
     std::string reloadShaders(bool force);   // returns the current compile errors ("" = all good)
@@ -81,6 +82,7 @@ private:
     std::unique_ptr<GpuScene> mGpuScene;
     std::vector<Light> mLights;
     std::vector<glm::vec4> mLightsWorld;
+    std::vector<float> mLightPower;
     std::vector<gpu::GpuLight> mGpuLights;
     gl::DynamicBuffer mLightBuffer{"lights SSBO"};
     gl::Buffer mFrameUbo;

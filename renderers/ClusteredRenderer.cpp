@@ -270,7 +270,7 @@ void ClusteredRenderer::assignCpu(FrameContext& ctx) {
     o.bounds = binning::BoundsMethod(mBounds);
     o.overflow = mPolicy;
     o.depth = mDepth;
-    binning::binClusters(ctx.lightsWorld, ctx.view, ctx.proj, mGrid, mOccHost, o, mLists);
+    binning::binClusters(ctx.lightsWorld, ctx.view, ctx.proj, mGrid, mOccHost, o, mLists, ctx.lightPower);
     ctx.stats.cpuTilingMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     auto u0 = Clock::now();
     // Clamp to the memory budget exactly as the GPU scan does: keep what fits, count the rest.

@@ -40,6 +40,7 @@ struct FrameContext {
     uint64_t frameIndex;
     FrameStats& stats;
     PassTimers& timers;
+    std::span<const float> lightPower = {};   // per light: gpu::tl_lightPower (overflow=importance)
 };
 
 class Renderer {

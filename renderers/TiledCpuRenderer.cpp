@@ -63,7 +63,7 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
     if (o.overflow == binning::OverflowPolicy::Importance) depth = lastTileDepth(ctx, grid);
     else mDepthReadback.collect([](const std::vector<uint32_t>&, const gl::ReadbackRing::Tags&) {});
     auto t0 = Clock::now();
-    mBinner.bin(ctx.lightsWorld, ctx.view, ctx.proj, grid, mLists, depth);
+    mBinner.bin(ctx.lightsWorld, ctx.view, ctx.proj, grid, mLists, depth, ctx.lightPower);
     ctx.stats.cpuTilingMs = msSince(t0);
     ctx.stats.cpuTilingThreads = mBinner.lastThreads();
     ctx.stats.visibleLights = mLists.visibleLights;

@@ -61,7 +61,7 @@ void TiledDeferredRenderer::render(FrameContext& ctx) {
         s.depthBounds = depthBounded ? ctx.settings.depthBounds : "off";
         s.bounds = "sphere";   // conservative: the naive corner method would lose lights at the near plane
         FrameContext c{s, ctx.scene, ctx.targets, ctx.view, ctx.proj, ctx.eye, ctx.frameUbo, ctx.lightSsbo,
-                       ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers};
+                       ctx.lightCount, ctx.lightsWorld, ctx.frameIndex, ctx.stats, ctx.timers, ctx.lightPower};
         mCandidates.setTransparentRangeAlways(true);
         mCandidates.cullOnly(c, depthTexture);
         // A capacity overflow only makes those tiles test all lights: the image loses nothing.

@@ -64,11 +64,11 @@ struct Candidate {
     glm::ivec4 tiles;   // tx0, ty0, tx1, ty1
     uint32_t k0, k1;    // slice range
     glm::vec4 rect;     // pixel rect (importance)
-    float weight;       // r / max(|c|, near) (importance)
+    float weight;       // r / max(|c|, near) * power (importance)
 };
 
 // Importance of a light for a tile (shared by all the tile's slices): the tile's coverage by the
-// light's pixel rect x r / max(|c|, near) -- tileImportance() of the GPU tilers.
+// light's pixel rect x r / max(|c|, near) x its power -- tileImportance() of the GPU tilers.
 float clusterImportance(const Candidate& cd, const TileGrid& g, uint32_t t) {
     const glm::vec4 r = g.tilePixelRect(t % g.tilesX, t / g.tilesX);
     const float ox = std::max(0.0f, std::min(cd.rect.z, r.z) - std::max(cd.rect.x, r.x)) / (r.z - r.x);
@@ -79,7 +79,8 @@ float clusterImportance(const Candidate& cd, const TileGrid& g, uint32_t t) {
 }  // namespace
 
 void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
-                 const ClusterGrid& grid, std::span<const uint64_t> occupancy, const ClusterOptions& o, ClusterLists& out) {
+                 const ClusterGrid& grid, std::span<const uint64_t> occupancy, const ClusterOptions& o, ClusterLists& out,
+                 std::span<const float> lightPower) {
     const TileGrid& tg = grid.tiles;
     const uint32_t tiles = tg.tileCount(), clusters = grid.clusterCount(), N = grid.slices;
     out.grid = grid;
@@ -111,8 +112,9 @@ void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, 
         if (r.x > r.z || r.y > r.w) continue;
         const float d = -c.z;
         const float pad = CLUSTER_DEPTH_PAD * (std::fabs(d) + L.w);
-        cand.push_back({i, r, grid.sliceOf(d - L.w - pad), grid.sliceOf(d + L.w + pad), rect,
-                        L.w / std::max(glm::length(c), grid.nearZ)});
+        float weight = L.w / std::max(glm::length(c), grid.nearZ);
+        if (lightPower.size() == lightsWorld.size()) weight *= lightPower[i];
+        cand.push_back({i, r, grid.sliceOf(d - L.w - pad), grid.sliceOf(d + L.w + pad), rect, weight});
     }
     // Count (raw) per cluster.
     std::vector<uint32_t> raw(clusters, 0);

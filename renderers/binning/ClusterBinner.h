@@ -72,8 +72,9 @@ struct ClusterOptions {
 };
 
 // occupancy: one 64-bit mask per tile of grid.tiles, or empty = every cluster gets a list.
+// lightPower (importance; ignored unless one per light): as CpuBinner::bin's.
 void binClusters(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
                  const ClusterGrid& grid, std::span<const uint64_t> occupancy, const ClusterOptions& options,
-                 ClusterLists& out);
+                 ClusterLists& out, std::span<const float> lightPower = {});
 
 }  // namespace tl::binning

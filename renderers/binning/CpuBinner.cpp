@@ -209,6 +209,7 @@ struct FrameCtx {
     bool refine = false;   // refineRows && method == Sphere
     uint32_t depth = 1;
     const glm::vec2* tileDepth = nullptr;   // Importance: per tile [zmin, zmax] view distance, or none
+    const float* lightPower = nullptr;      // Importance: per light, or none (all 1)
     std::array<glm::vec4, 6> worldPlanes;  // unit normals, inside when dot(n, p) + w >= 0
     // refine: tl_screenLineSlope (k, q) of row boundary j (y = min(jS, H)), as arrays (4- / 8-line
     // vector loads), 7 padding lines past the last (k 0, q 1)
@@ -225,7 +226,7 @@ struct LightRec {          // 64 bytes: one visible light that touches at least 
     glm::vec4 ext;         // tl_sphereExtremesX (only when refining)
     glm::vec3 center;      // view space
     float radius;
-    float weight;          // r / max(|c|, near): the distance half of the importance
+    float weight;          // r / max(|c|, near) * power: the light's half of the importance
     uint32_t id;
     int16_t tx0, ty0, tx1, ty1;
 };
@@ -285,6 +286,7 @@ inline RecResult computeRec(uint32_t id, const glm::vec4& light, const FrameCtx&
     out.center = c;
     out.radius = r;
     out.weight = r / std::max(glm::length(c), f.view.nearZ);
+    if (f.lightPower) out.weight *= f.lightPower[id];
     out.id = id;
     out.tx0 = int16_t(t.x);
     out.ty0 = int16_t(t.y);
@@ -2750,7 +2752,8 @@ int CpuBinner::threadCount() const { return mImpl->resolvedThreads(); }
 int CpuBinner::lastThreads() const { return mImpl->options.variant == CpuTilerVariant::Thesis ? 1 : mImpl->lastThreads; }
 
 void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
-                    const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth)
+                    const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth,
+                    std::span<const float> lightPower)
 {
     const auto start = std::chrono::steady_clock::now();
     assert(grid.tileCount() > 0 && grid.tilesX < 32768 && grid.tilesY < 32768);
@@ -2761,6 +2764,7 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     f.refine = mImpl->options.refineRows && f.method == BoundsMethod::Sphere;
     f.depth = std::max(1u, mImpl->options.tileDepth);
     if (tileDepth.size() == grid.tileCount()) f.tileDepth = tileDepth.data();
+    if (lightPower.size() == lightsWorld.size()) f.lightPower = lightPower.data();
     const glm::mat4& p = f.view.proj;
     const glm::vec4 r0 = gpu::tl_projRow(p, 0), r1 = gpu::tl_projRow(p, 1), r2 = gpu::tl_projRow(p, 2),
                     r3 = gpu::tl_projRow(p, 3);

@@ -78,7 +78,8 @@
 //             (Unbounded adds a prefix sum over tiles and a fill pass.)
 //
 // Importance of light L for tile T (Importance policy):
-//   coverage of T by L's rect in that row (overlap area / tile area) * r / max(|c|, near),
+//   coverage of T by L's rect in that row (overlap area / tile area) * r / max(|c|, near) * L's
+//   power (bin()'s lightPower),
 //   times 0 where bin()'s tileDepth says L's depth interval misses T's surfaces.
 
 #pragma once
@@ -139,8 +140,11 @@ public:
     // view-distance range [zmin, zmax] of the surfaces it shows (zmin > zmax: none), e.g. last
     // frame's; a light whose depth interval misses it scores 0, so full tiles keep the lights that
     // reach their surfaces first. It only reorders: which lights a tile may list is unchanged.
+    // lightPower (Importance only; ignored unless one per light): each light's power
+    // (gpu::tl_lightPower of its colour and intensity, as the GPU tilers rank them), else all 1.
     void bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
-             const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth = {});
+             const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth = {},
+             std::span<const float> lightPower = {});
 
     double lastMs() const;       // wall time of the last bin() call
     int threadCount() const;     // threads the Fast variant may use (the pool's size)

@@ -13,7 +13,7 @@
 //   TL_PASS_FILL   writes ids at the scanned offsets, up to the kept count
 //   TL_PASS_IMPORTANCE  fill as above for clusters that did not overflow; each overflowing
 //                  cluster then finds the D-th largest importance T among its lights (tile
-//                  coverage x r / max(|c|, near), tileImportance()) by a 4 x 8-bit radix select in
+//                  coverage x r / max(|c|, near) x power, tileImportance()) by a 4 x 8-bit radix select in
 //                  shared memory and writes importance > T, then ties at T by ascending id
 //                  (the CPU's rule), in ascending id
 // Two levels (uLevel, many lights; as tile_cull.comp):
@@ -84,7 +84,7 @@ uint importanceIn(uint id, uvec2 tile, uint k) {
     vec4 rect;
     vec3 c;
     lightTileRect(L, visible, rect, c);
-    return floatBitsToUint(tileImportance(rect, c, L.w, tile));
+    return floatBitsToUint(tileImportance(rect, c, L.w, tl_lightPower(lights[id].colorIntensity), tile));
 }
 
 // TL_LEVEL_COARSE: count (pass COUNT) or write (pass FILL, at the scanned offsets) the coarse

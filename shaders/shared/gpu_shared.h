@@ -41,6 +41,14 @@ struct GpuLight {
     vec4 colorIntensity;  // linear rgb, intensity
 };
 
+// A light's power for overflow=importance: intensity x the luminance of its colour. The same
+// float operations in C++ and GLSL (no fused multiply-adds), so both sides rank lights alike.
+TL_FN float tl_lightPower(TL_IN(vec4) colorIntensity) {
+    TL_PRECISE float lum = 0.2126f * colorIntensity.x + 0.7152f * colorIntensity.y;
+    TL_PRECISE float p = colorIntensity.w * (lum + 0.0722f * colorIntensity.z);
+    return p;
+}
+
 struct GpuFrame {
     mat4 view;
     mat4 proj;

@@ -1,7 +1,8 @@
 // tl_compat.h: lets one header compile as C++ (with GLM) and as GLSL 4.50.
 // Included first by every header under shaders/shared/. Keep to the common subset:
 // vec/mat/ivec/uvec types, dot/min/max/clamp/sqrt/abs/floor/ceil, no references,
-// no templates, no GLSL-only qualifiers outside these macros.
+// no templates, no GLSL-only qualifiers outside these macros (TL_PRECISE: GLSL's precise, which
+// forbids fused multiply-adds, so a value computed on both sides is the same bit for bit).
 #ifndef TL_COMPAT_H
 #define TL_COMPAT_H
 
@@ -19,6 +20,7 @@ using uint = std::uint32_t;
 #define TL_INOUT(T) T&
 #define TL_FN inline
 #define TL_CONST constexpr
+#define TL_PRECISE
 #else
 #define TL_NAMESPACE_BEGIN
 #define TL_NAMESPACE_END
@@ -27,6 +29,7 @@ using uint = std::uint32_t;
 #define TL_INOUT(T) inout T
 #define TL_FN
 #define TL_CONST const
+#define TL_PRECISE precise
 #endif
 
 #endif  // TL_COMPAT_H

@@ -44,6 +44,7 @@ layout(std430, binding = 12) readonly buffer LightRecordBlock { uvec4 lightRecor
 
 const uint N = TL_CULL_GROUP_SIZE;
 shared vec4 sLights[N];    // importance only: the light itself
+shared float sPower[N];    //   and its power (tl_lightPower)
 shared uvec4 sRec[N];      // its record: tile rect, view distance, radius
 shared uint sIds[N];
 shared uint sScan[N];
@@ -82,7 +83,10 @@ uint stage(uint k, uint srcCount) {
         uint id = sourceId(k);
         sIds[gl_LocalInvocationID.x] = id;
         sRec[gl_LocalInvocationID.x] = lightRecords[id];
-        if (uPass == TL_PASS_IMPORTANCE) sLights[gl_LocalInvocationID.x] = lights[id].posRadius;
+        if (uPass == TL_PASS_IMPORTANCE) {
+            sLights[gl_LocalInvocationID.x] = lights[id].posRadius;
+            sPower[gl_LocalInvocationID.x] = tl_lightPower(lights[id].colorIntensity);
+        }
     }
     barrier();
     return k < srcCount ? sIds[gl_LocalInvocationID.x] : 0u;
@@ -110,7 +114,7 @@ bool testStaged(uvec4 range, uint t, out uint impBits) {
         vec3 c;
         bool v;
         lightTileRect(L, v, rect, c);
-        impBits = floatBitsToUint(tileImportance(rect, c, L.w, range.xy));
+        impBits = floatBitsToUint(tileImportance(rect, c, L.w, sPower[gl_LocalInvocationID.x], range.xy));
     }
     return hit;
 }

@@ -327,6 +327,24 @@ TEST(CpuBinnerPolicies, ImportanceKeepsBiggestContributors)
         EXPECT_EQ(keptWith(v, everywhere({1.0f, -1.0f})), (std::vector<uint32_t>{0, 1, 2, 3})) << toString(v);
         EXPECT_EQ(keptWith(v, std::vector<glm::vec2>(3, glm::vec2(39.5f, 41.0f))), (std::vector<uint32_t>{16, 17, 18, 19}));
     }
+    // Light power (bin()'s lightPower): a far light 1000x brighter than the rest displaces one
+    // of the near ones; all equal powers change nothing; a span of the wrong size is ignored.
+    for (auto v : {CpuTilerVariant::Thesis, CpuTilerVariant::Fast}) {
+        std::vector<float> power(s.lights.size(), 1.0f);
+        auto keptBy = [&](std::span<const float> pw) {
+            CpuBinner b;
+            b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Importance, v, 4));
+            TileLists l;
+            b.bin(s.lights, s.view, s.proj, g, l, {}, pw);
+            return std::vector<uint32_t>(l.list(tile).begin(), l.list(tile).end());
+        };
+        EXPECT_EQ(keptBy(power), (std::vector<uint32_t>{16, 17, 18, 19})) << toString(v);
+        power[2] = 1000.0f;
+        const std::vector<uint32_t> k = keptBy(power);
+        ASSERT_EQ(k.size(), 4u);
+        EXPECT_EQ(k.front(), 2u) << toString(v) << ": the bright far light is not kept";
+        EXPECT_EQ(keptBy(std::span<const float>(power).first(5)), (std::vector<uint32_t>{16, 17, 18, 19})) << toString(v);
+    }
     // On random scenes with random depth ranges: thesis and fast keep the same lights.
     {
         const TileGrid g3 = TileGrid::make(640, 360, 16);

@@ -250,7 +250,7 @@ inline binning::TileLists cpuLists(Lab& lab, const Settings& s) {
     b.setOptions(o);
     binning::TileLists out;
     b.bin(lab.lightsWorld(), lab.viewMatrix(), lab.projMatrix(),
-          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out);
+          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out, {}, lab.lightPower());
     return out;
 }
 
