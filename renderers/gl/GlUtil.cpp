@@ -8,7 +8,15 @@
 namespace tl::gl {
 namespace {
 std::atomic<int> gLive{0};
+
+// A fence after the commands issued so far, labelled "<owner> fence" for captures.
+GLsync labelledFence(const std::string& owner) {
+    GLsync f = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    const std::string n = owner + " fence";
+    glObjectPtrLabel(f, GLsizei(n.size()), n.c_str());
+    return f;
 }
+}  // namespace
 
 int liveGlObjects() { return gLive.load(); }
 
@@ -215,10 +223,7 @@ void* UploadRing::begin(size_t bytes) {
 
 void UploadRing::end() {
     if (mOpen < 0) return;
-    Slot& s = mSlots[mOpen];
-    s.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-    const std::string n = mName + " fence";
-    glObjectPtrLabel(s.fence, GLsizei(n.size()), n.c_str());
+    mSlots[mOpen].fence = labelledFence(mName);
     mOpen = -1;
 }
 
@@ -283,10 +288,7 @@ GLuint ReadbackRing::begin(size_t bytes, const Tags& tags) {
 
 void ReadbackRing::end() {
     if (mOpen < 0) return;
-    Slot& s = mSlots[mOpen];
-    s.fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-    const std::string n = mName + " fence";
-    glObjectPtrLabel(s.fence, GLsizei(n.size()), n.c_str());
+    mSlots[mOpen].fence = labelledFence(mName);
     mOpen = -1;
 }
 
