@@ -5,6 +5,11 @@ target_link_libraries(tilelab_settings PUBLIC nlohmann_json::nlohmann_json)
 
 # The lab core: frame loop, CLI, exporters, headless run.
 add_library(tilelab_app STATIC Lab.cpp Cli.cpp Exporters.cpp RunHeadless.cpp Sweep.cpp Autotune.cpp)
+# Lab.cpp computes each light's gpu::tl_lightPower, which the shaders compute too (precise): no
+# FMA contraction, or the CPU and GPU importance rankings differ on FMA targets.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(Lab.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+endif()
 # The "build" column of sweep results: git describe of the source tree at build time (not
 # configure time), else the version; the header is rewritten only when the id changes.
 find_package(Git QUIET)

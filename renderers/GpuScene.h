@@ -25,8 +25,9 @@ public:
     void draw(DrawClass cls, const glm::vec3& eye) const;
     bool hasTransparent() const { return !mTransparent.empty(); }
     const Aabb& transparentBounds() const { return mTransparentBounds; }   // world space, of every transparent batch
-    // World boxes of the transparent triangles in pieces of a few consecutive triangles (<= 4096
-    // pieces; more triangles: larger pieces), for where transparent surfaces may show.
+    // World boxes of the transparent triangles, for where transparent surfaces may show: the
+    // triangles binned by centroid into a grid of <= 4096 occupied cells, one box per cell (over
+    // 2^22 triangles: one box, transparentBounds()).
     const std::vector<Aabb>& transparentBoxes() const { return mTransparentBoxes; }
     const SceneData& data() const { return *mData; }
     uint64_t gpuBytes() const { return mBytes; }

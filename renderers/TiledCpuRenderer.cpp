@@ -59,10 +59,11 @@ void TiledCpuRenderer::binLights(FrameContext& ctx) {
     binning::TileGrid grid = binning::TileGrid::make(uint32_t(ctx.targets.width()), uint32_t(ctx.targets.height()), uint32_t(s.tileSize));
     // Importance: the tiles' depth ranges of the newest frame the GPU has finished (1-3 frames
     // late, never waited for), so full tiles keep the lights that reach their surfaces.
+    // (its CPU work -- the readback, the transparent boxes -- is part of cpu_tiling_ms)
+    auto t0 = Clock::now();
     std::span<const glm::vec2> depth;
     if (o.overflow == binning::OverflowPolicy::Importance) depth = lastTileDepth(ctx, grid);
     else mDepthReadback.collect([](const std::vector<uint32_t>&, const gl::ReadbackRing::Tags&) {});
-    auto t0 = Clock::now();
     mBinner.bin(ctx.lightsWorld, ctx.view, ctx.proj, grid, mLists, depth, ctx.lightPower);
     ctx.stats.cpuTilingMs = msSince(t0);
     ctx.stats.cpuTilingThreads = mBinner.lastThreads();
@@ -87,12 +88,13 @@ void TiledCpuRenderer::uploadCompact(FrameContext& ctx) {
         packed &= mLists.offset[t] == refs;
         refs += mLists.count[t];
     }
+    // (the staging memory is write-only: the offsets are recounted, never read back from it)
     auto* dst = static_cast<uint32_t*>(mIndices.map(std::max<size_t>(refs, 1) * 4));
     if (refs == 0) dst[0] = 0;
     else if (packed) std::memcpy(dst, mLists.indices.data(), size_t(refs) * 4);
     else
-        for (size_t t = 0; t < tiles; ++t)
-            std::memcpy(dst + hdr[t].data.x, mLists.indices.data() + mLists.offset[t], size_t(mLists.count[t]) * 4);
+        for (size_t t = 0, o = 0; t < tiles; o += mLists.count[t++])
+            std::memcpy(dst + o, mLists.indices.data() + mLists.offset[t], size_t(mLists.count[t]) * 4);
     mPackedRefs = refs;
     size_t bytes = mHeaders.commit(tiles * sizeof(GpuTileHeader));
     bytes += mIndices.commit(std::max<size_t>(refs, 1) * 4);
@@ -104,12 +106,12 @@ void TiledCpuRenderer::uploadCompact(FrameContext& ctx) {
     ctx.stats.tileMemoryBytes = double(mHeaders.capacity() + mIndices.capacity());
 }
 
-double TiledCpuRenderer::uploadHeadersOnly() {
+size_t TiledCpuRenderer::uploadHeadersOnly(double& waitMs) {
     size_t tiles = mLists.count.size();
     auto* hdr = static_cast<GpuTileHeader*>(mHeaders.map(tiles * sizeof(GpuTileHeader)));
     for (size_t t = 0; t < tiles; ++t) hdr[t].data = glm::uvec4(mLists.offset[t], mLists.count[t], mLists.dropped[t], 0);
-    mHeaders.commit(tiles * sizeof(GpuTileHeader));
-    return mHeaders.waitMs();
+    waitMs = mHeaders.waitMs();
+    return mHeaders.commit(tiles * sizeof(GpuTileHeader));
 }
 
 void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
@@ -155,9 +157,11 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
         glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, type, data);
     }
     glBindTextureUnit(TL_TEX_TILE3D, mTex3d.id());
-    ctx.stats.uploadWaitMs = mTexStaging.waitMs() + (headersToo ? uploadHeadersOnly() : 0.0);
+    double headerWait = 0;
+    const size_t headerBytes = headersToo ? uploadHeadersOnly(headerWait) : 0;
+    ctx.stats.uploadWaitMs = mTexStaging.waitMs() + headerWait;
     ctx.stats.uploadMs = msSince(t0) - ctx.stats.uploadWaitMs;
-    ctx.stats.uploadBytes = double(bytes);
+    ctx.stats.uploadBytes = double(bytes + headerBytes);
     ctx.stats.tileMemoryBytes = double(bytes);
 }
 
@@ -172,21 +176,31 @@ std::span<const glm::vec2> TiledCpuRenderer::lastTileDepth(const FrameContext& c
         }
         mOpaqueDepthTags = tags;
     });
-    if (mOpaqueDepthTags != want || mOpaqueDepth.size() != grid.tileCount()) return {};
+    // None: another grid, another scene, or no readback issued in the last 4 frames (importance
+    // was off, or only the tiler comparison's shadow binning ran): stale ranges would misrank.
+    if (mOpaqueDepthTags != want || mOpaqueDepth.size() != grid.tileCount() || mDepthScene != &ctx.scene ||
+        ctx.frameIndex > mDepthIssuedFrame + 4)
+        return {};
     mBinDepth = mOpaqueDepth;
     if (!ctx.settings.transparency || !ctx.scene.hasTransparent()) return mBinDepth;
-    // The CPU lists light the transparent surfaces too, which lie in front of the opaque ones:
-    // where a transparent instance's box may show (its screen rect in this frame's view, a tile
-    // wider), a tile's range reaches forward to the box's nearest view distance (over no opaque
-    // surface it is the boxes' range).
-    const float S = float(grid.tileSize), nearD = ctx.proj[3][2] / (ctx.proj[2][2] - 1.0f);   // (GL perspective)
-    for (const Aabb& tb : ctx.scene.transparentBoxes()) {
+    widenForTransparent(mBinDepth, ctx.scene.transparentBoxes(), ctx.view, ctx.proj, grid);
+    return mBinDepth;
+}
+
+// The CPU lists light the transparent surfaces too, which may lie in front of the opaque ones or
+// over the background: where a transparent piece's box may show (its screen rect in this view, a
+// tile wider), a tile's range becomes the hull of its own and the box's view-distance range.
+void TiledCpuRenderer::widenForTransparent(std::span<glm::vec2> ranges, std::span<const Aabb> boxes, const glm::mat4& view,
+                                           const glm::mat4& proj, const binning::TileGrid& grid) {
+    if (ranges.size() != grid.tileCount()) return;
+    const float S = float(grid.tileSize), nearD = proj[3][2] / (proj[2][2] - 1.0f);   // (GL perspective)
+    for (const Aabb& tb : boxes) {
         // The piece's box in view space (the 8 corners' bounds), cut to the part at or beyond the
         // near plane, projected: a conservative screen rect and view-distance range.
         glm::vec3 lo(FLT_MAX), hi(-FLT_MAX);
         for (int c = 0; c < 8; ++c) {
             const glm::vec3 p((c & 1) ? tb.max.x : tb.min.x, (c & 2) ? tb.max.y : tb.min.y, (c & 4) ? tb.max.z : tb.min.z);
-            const glm::vec3 v(ctx.view * glm::vec4(p, 1.0f));
+            const glm::vec3 v(view * glm::vec4(p, 1.0f));
             lo = glm::min(lo, v), hi = glm::max(hi, v);
         }
         const float dLo = std::max(-hi.z, nearD), dHi = -lo.z;
@@ -194,22 +208,19 @@ std::span<const glm::vec2> TiledCpuRenderer::lastTileDepth(const FrameContext& c
         hi.z = std::min(hi.z, -nearD);
         float x0 = FLT_MAX, y0 = FLT_MAX, x1 = -FLT_MAX, y1 = -FLT_MAX;
         for (int c = 0; c < 8; ++c) {
-            const glm::vec4 q = ctx.proj * glm::vec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0f);
+            const glm::vec4 q = proj * glm::vec4((c & 1) ? hi.x : lo.x, (c & 2) ? hi.y : lo.y, (c & 4) ? hi.z : lo.z, 1.0f);
             x0 = std::min(x0, q.x / q.w), x1 = std::max(x1, q.x / q.w), y0 = std::min(y0, q.y / q.w), y1 = std::max(y1, q.y / q.w);
         }
-        // NDC -> pixels -> tiles, widened by a tile; a rect off screen is empty
+        // NDC -> window pixels (y up, as the tile rows) -> tiles, widened by a tile; off screen: empty
         auto tileOf = [&](float ndc, uint32_t px) { return int(std::floor(std::clamp((ndc * 0.5f + 0.5f) * float(px) / S, -2.0f, 65536.0f))); };
         const int tx0 = std::max(0, tileOf(x0, grid.width) - 1), tx1 = std::min(int(grid.tilesX) - 1, tileOf(x1, grid.width) + 1);
         const int ty0 = std::max(0, tileOf(y0, grid.height) - 1), ty1 = std::min(int(grid.tilesY) - 1, tileOf(y1, grid.height) + 1);
         for (int ty = ty0; ty <= ty1; ++ty)
             for (int tx = tx0; tx <= tx1; ++tx) {
-                glm::vec2& z = mBinDepth[grid.index(uint32_t(tx), uint32_t(ty))];
-                const glm::vec2 o = mOpaqueDepth[grid.index(uint32_t(tx), uint32_t(ty))];
-                if (o.x > o.y) z = glm::vec2(std::min(z.x, dLo), std::max(z.y, dHi));   // no opaque surface
-                else if (dLo <= o.y) z.x = std::min(z.x, dLo);   // (a piece behind the opaque surface is hidden)
+                glm::vec2& z = ranges[grid.index(uint32_t(tx), uint32_t(ty))];
+                z = glm::vec2(std::min(z.x, dLo), std::max(z.y, dHi));   // (an empty range: the box's)
             }
     }
-    return mBinDepth;
 }
 
 // Importance (drop / unbounded do not use it): this frame's tile depth ranges (the refinement's
@@ -226,8 +237,11 @@ void TiledCpuRenderer::readBackTileDepth(FrameContext& ctx, bool refined) {
     }
     const size_t bytes = size_t(grid.tileCount()) * 16;
     GLuint slot = mDepthReadback.begin(bytes, {grid.tilesX, grid.tilesY, grid.tileSize, grid.width});
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);   // (the copy reads what the compute pass wrote)
     glCopyNamedBufferSubData(mTileDepth.buffer(), slot, 0, 0, GLsizeiptr(bytes));
     mDepthReadback.end();
+    mDepthIssuedFrame = ctx.frameIndex;
+    mDepthScene = &ctx.scene;
 }
 
 GLuint TiledCpuRenderer::tileHeaderBuffer() const {

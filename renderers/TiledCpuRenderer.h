@@ -27,7 +27,8 @@
 // depth interval misses, by the tile depth ranges of the newest frame the GPU has finished (the
 // refinement's, or a min/max pass of their own, copied into a ReadbackRing: never a stall), with
 // transparency widened per tile to the transparent geometry that may show there (its boxes in
-// this frame's view). Until the first readback arrives (or after a change of grid) it has none.
+// this frame's view). Until the first readback arrives (1-3 frames), after a change of grid or
+// scene, or when no readback was issued in the last 4 frames, it has none.
 #pragma once
 #include "CpuBinner.h"
 #include "Renderer.h"
@@ -53,6 +54,10 @@ public:
     // Only the CPU binning (timed into cpu_tiling_ms), no upload, no shading: the shadow run
     // of the tiler comparison (TiledAutoRenderer).
     void binOnly(FrameContext& ctx) { binLights(ctx); }
+    // Importance with transparency: each tile's view-distance range (zmin > zmax: empty) widened
+    // to the hull with every transparent box (GpuScene::transparentBoxes) that may show in it.
+    static void widenForTransparent(std::span<glm::vec2> ranges, std::span<const Aabb> boxes, const glm::mat4& view,
+                                    const glm::mat4& proj, const binning::TileGrid& grid);
     // Whether the depth-bounds refinement is timed into gpu_tiling_ms (off under
     // TiledAutoRenderer, whose GPU shadow tiler owns that timer).
     void setTimeRefinement(bool on) { mTimeRefinement = on; }
@@ -61,7 +66,7 @@ private:
     void binLights(FrameContext& ctx);
     void uploadCompact(FrameContext& ctx);
     void uploadTexture3d(FrameContext& ctx, bool headersToo);
-    double uploadHeadersOnly();   // returns the staging wait (ms)
+    size_t uploadHeadersOnly(double& waitMs);   // bytes uploaded; waitMs: the staging wait
     void refine(FrameContext& ctx, uint32_t depthMode);
     // Importance: the newest finished readback's tile depth ranges, widened for transparent surfaces.
     std::span<const glm::vec2> lastTileDepth(const FrameContext& ctx, const binning::TileGrid& grid);
@@ -97,6 +102,8 @@ private:
     gl::ReadbackRing mDepthReadback{"tiled-cpu: tile depth ranges readback (importance)"};
     std::vector<glm::vec2> mOpaqueDepth, mBinDepth;
     gl::ReadbackRing::Tags mOpaqueDepthTags{};
+    uint64_t mDepthIssuedFrame = 0;        // the frame of the last readback issued,
+    const GpuScene* mDepthScene = nullptr; //   and its scene
 };
 
 }  // namespace tl

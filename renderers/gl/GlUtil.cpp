@@ -150,7 +150,7 @@ void DynamicBuffer::reserve(size_t bytes) {
 }
 
 size_t DynamicBuffer::upload(const void* data, size_t bytes) {
-    if (!bytes) return 0;
+    if (!bytes) { reserve(16); return 0; }   // (a valid buffer to bind, even when empty)
     std::memcpy(map(bytes), data, bytes);
     return commit(bytes);
 }

@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cfloat>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "GlTestEnv.h"
 #include "TileGrid.h"
+#include "TiledCpuRenderer.h"
 
 using namespace tl;
 
@@ -148,4 +152,33 @@ TEST(TiledCpu, ImportanceUsesEarlierFramesTileDepth) {
         EXPECT_LT(eLater, 0.7 * eFirst) << "transparency " << transparency << ": first " << eFirst << " later " << eLater;
         EXPECT_LT(eLater, 0.85 * eDrop) << "transparency " << transparency << ": drop " << eDrop << " later " << eLater;
     }
+}
+
+// The transparent widening of importance's tile depth ranges (TiledCpuRenderer::
+// widenForTransparent): a pane 5 m ahead in the upper right of the view widens the ranges of the
+// tiles it may show in (window rows count from the bottom) to reach forward to it, and no others;
+// a pane behind the eye changes nothing; over no opaque surface the range becomes the pane's.
+TEST(TiledCpu, TransparentPanesWidenTheirTilesDepthRanges) {
+    const binning::TileGrid g = binning::TileGrid::make(160, 96, 16);   // 10 x 6 tiles
+    const glm::mat4 view = glm::lookAt(glm::vec3(0.0f), glm::vec3(0, 0, -1), glm::vec3(0, 1, 0));
+    const glm::mat4 proj = glm::perspective(glm::radians(60.0f), 160.0f / 96.0f, 0.1f, 100.0f);
+    std::vector<glm::vec2> z(g.tileCount(), glm::vec2(10.0f, 11.0f));   // a wall 10-11 m away
+    z[g.index(6, 4)] = glm::vec2(FLT_MAX, -FLT_MAX);                     // one tile over the sky
+    Aabb pane;
+    pane.extend(glm::vec3(1.0f, 1.0f, -5.0f));
+    pane.extend(glm::vec3(2.0f, 2.0f, -5.0f));   // NDC x 0.21..0.42, y 0.35..0.69: tiles x 6-7, y 4-5
+    Aabb behind;
+    behind.extend(glm::vec3(-3.0f, -3.0f, 4.0f));
+    behind.extend(glm::vec3(3.0f, 3.0f, 6.0f));
+    const std::vector<Aabb> boxes{pane, behind};
+    TiledCpuRenderer::widenForTransparent(z, boxes, view, proj, g);
+    for (uint32_t ty = 0; ty < g.tilesY; ++ty)
+        for (uint32_t tx = 0; tx < g.tilesX; ++tx) {
+            const glm::vec2 r = z[g.index(tx, ty)];
+            const bool covered = tx >= 6 && tx <= 7 && ty >= 4, nearIt = tx >= 5 && tx <= 8 && ty >= 3;
+            if (covered) EXPECT_NEAR(r.x, 5.0f, 1e-3f) << tx << "," << ty;
+            if (!nearIt) EXPECT_EQ(r, glm::vec2(10.0f, 11.0f)) << tx << "," << ty;   // (a tile's margin may widen)
+            if (tx == 6 && ty == 4) EXPECT_EQ(r, glm::vec2(5.0f, 5.0f)) << "the sky tile gets the pane's range";
+            else if (nearIt) EXPECT_EQ(r.y, 11.0f) << tx << "," << ty;
+        }
 }
