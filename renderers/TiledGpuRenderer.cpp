@@ -156,6 +156,10 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
                          (ctx.targets.samples() > 1 ? mRangeMS.valid() : mRangeSS.valid());
     mTransparentRange = transparent && rangeOk && (mDepthMode != TL_DEPTHB_OFF || mTransparentRangeAlways);
     mTransparentLists = mTransparentRange || (transparent && mDepthMode != TL_DEPTHB_OFF);
+    // Importance without depth bounds: this frame's tile depth ranges rank the lights (a light
+    // reaching no surface of the tile scores 0), culling stays off. Not with transparent surfaces
+    // drawn: they read these lists too and may lie anywhere in front of the opaque depth.
+    mImportanceDepth = mImportance && mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && !transparent;
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
     // The light rects' exact counts pay for their difference grid and two scans where they save
     // work: unbounded lists (no count pass) and frames where nearly every tile saturates (each
@@ -224,6 +228,8 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     // The opaque set's tiles (not the coarse entries), when this frame has the exact counts.
     const bool exact = mRectCounts && &set == &mOpaque && level != TL_LEVEL_COARSE && depthMode == TL_DEPTHB_OFF;
     gl::setUniform(program, "uRectCounts", exact ? 1u : 0u);
+    const bool importanceDepth = mImportanceDepth && &set == &mOpaque && level != TL_LEVEL_COARSE && depthMode == TL_DEPTHB_OFF;
+    gl::setUniform(program, "uImportanceDepth", importanceDepth ? 1u : 0u);
     glUseProgram(program);
 }
 
@@ -454,6 +460,7 @@ void TiledGpuRenderer::cull(FrameContext& ctx, GLuint depthTexture) {
     if (ok) {
         // The depth pre-pass has run: reduce its depth buffer per tile.
         if (mDepthMode != TL_DEPTHB_OFF) depthBounds(ctx, depthTexture);
+        else if (mImportanceDepth) mTileDepth.run(ctx, mGrid, TL_DEPTHB_MINMAX, depthTexture);
         if (mTransparentRange) transparentRange(ctx, depthTexture);
         if (mMode == Mode::Ordered) {
             cullOrdered(ctx);
@@ -532,7 +539,7 @@ void TiledGpuRenderer::render(FrameContext& ctx) {
     size_t bytes = mOpaque.headerBytes + mOpaque.indexBytes;
     if (mTransparentLists) bytes += mTransparent.headerBytes + mTransparent.indexBytes;
     if (mTwoLevel) bytes += mCoarse.headerBytes + mCoarse.indexBytes + mCoarse.countBytes + mCoarseTileBytes;
-    if (mDepthMode != TL_DEPTHB_OFF) bytes += mTileDepth.bytes();
+    if (mDepthMode != TL_DEPTHB_OFF || mImportanceDepth) bytes += mTileDepth.bytes();
     if (mTransparentRange) bytes += mTileDepthTBytes + mTransparentCellsBytes + size_t(mRangeW) * mRangeH * std::max(mRangeSamples, 1) * 8;
     ctx.stats.tileMemoryBytes = double(bytes);
     // The culling passes rebound the frame block and lights; shading needs them and the lists.

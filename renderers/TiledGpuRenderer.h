@@ -213,6 +213,7 @@ private:
     size_t mCoarseTileBytes = 0;
     bool mUnbounded = false;
     bool mImportance = false;      // ordered mode only
+    bool mImportanceDepth = false; //   ranked by the tile depth ranges with depth bounds off (no transparency)
     bool mWarnedImportance = false;
     // GPU lists and scratch.
     ListSet mOpaque, mTransparent, mCoarse;

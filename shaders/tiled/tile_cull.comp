@@ -114,7 +114,13 @@ bool testStaged(uvec4 range, uint t, out uint impBits) {
         vec3 c;
         bool v;
         lightTileRect(L, v, rect, c);
-        impBits = floatBitsToUint(tileImportance(rect, c, L.w, sPower[gl_LocalInvocationID.x], range.xy));
+        float imp = tileImportance(rect, c, L.w, sPower[gl_LocalInvocationID.x], range.xy);
+        if (uImportanceDepth != 0u) {   // (depth bounds off: the range only ranks, it does not cull)
+            float zmin = uintBitsToFloat(tileDepth[t].x), zmax = uintBitsToFloat(tileDepth[t].y);
+            float d = uintBitsToFloat(rec.z), pad = TL_DEPTH_PAD * (abs(d) + L.w);
+            if (zmin > zmax || d + L.w + pad < zmin || d - L.w - pad > zmax) imp = 0.0;
+        }
+        impBits = floatBitsToUint(imp);
     }
     return hit;
 }

@@ -18,6 +18,7 @@ layout(location = 6) uniform uint uScanTiles; // TL_LOC_SCAN_TILES (0 = the fram
 layout(location = 7) uniform uvec2 uCoarseGrid; // TL_LOC_COARSE_GRID
 layout(location = 10) uniform uint uCoarseChunks; // TL_LOC_COARSE_CHUNKS
 layout(location = 9) uniform uint uScanLimit; // TL_LOC_SCAN_LIMIT: tile_scan.comp keeps at most this per entry (0 = all)
+layout(location = 14) uniform uint uImportanceDepth; // TL_LOC_IMPORTANCE_DEPTH: 1 = importance by tileDepth's min/max range (culling stays off)
 layout(location = 11) uniform uint uRectCounts; // TL_LOC_RECT_COUNTS: 1 = tileCounts[] holds each tile's exact count (ordered tiler, depth bounds off)
 
 // Per tile uvec4(floatBits(zmin), floatBits(zmax), geometry mask, 0): view distances of the

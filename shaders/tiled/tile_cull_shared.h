@@ -44,6 +44,7 @@ TL_CONST int TL_LOC_COARSE_CHUNKS = 10;    // two-level: light chunks per coarse
 TL_CONST int TL_LOC_RECT_COUNTS = 11;      // uint: 1 = per-tile counts from the light rects (depth bounds off)
 TL_CONST int TL_LOC_RECT_AXIS = 12;        // tile_rect_counts.comp: 0 = scan the rows, 1 = the columns
 TL_CONST int TL_LOC_CELL_RANGE = 13;       // vec2: the view-distance interval the log-depth cells divide (log_cells.glsl)
+TL_CONST int TL_LOC_IMPORTANCE_DEPTH = 14; // uint: 1 = importance scores 0 the lights missing tileDepth's range (depth bounds off)
 
 // Depth bounds modes of the cull shaders (uDepthMode).
 TL_CONST uint TL_DEPTHB_OFF = 0u;

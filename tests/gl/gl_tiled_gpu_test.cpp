@@ -353,3 +353,26 @@ TEST(TiledGpu, OverflowWritesNothingPastTheLists) {
         }
     }
 }
+
+// Importance with depth bounds off and no transparent surfaces drawn: this frame's tile depth
+// ranges rank the lights (culling stays off), so at tile depth 4 in the atrium full tiles keep the
+// lights that reach their surfaces: the image is much closer to forward than drop's, and the same
+// as with depth bounds minmax ranking.
+TEST(TiledGpu, ImportanceRanksByTileDepthWithDepthBoundsOff) {
+    Settings s = test::tilerSettings("forward");
+    s.width = 320, s.height = 180, s.lights = 512, s.tileDepth = 4;
+    s.transparency = false;
+    const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
+    s.renderer = "tiled-gpu";
+    s.overflow = "drop";
+    const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
+    s.overflow = "importance";
+    const std::vector<uint8_t> imp = test::TestLab(s).renderImage();
+    auto err = [&](const std::vector<uint8_t>& img) {
+        double e = 0;
+        for (size_t i = 0; i + 3 < img.size(); i += 4)
+            for (int c = 0; c < 3; ++c) e += std::abs(int(img[i + c]) - int(ref[i + c]));
+        return e / double(img.size() / 4 * 3);
+    };
+    EXPECT_LT(err(imp), 0.85 * err(drop)) << "importance " << err(imp) << ", drop " << err(drop);
+}
