@@ -273,6 +273,14 @@ struct ImageDiff {
     int maxDiff = 0;
 };
 
+// Mean absolute difference per colour channel (0..255) of two RGBA8 images of one size.
+inline double meanAbsDiff(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+    double e = 0;
+    for (size_t i = 0; i + 3 < a.size(); i += 4)
+        for (int c = 0; c < 3; ++c) e += std::abs(int(a[i + c]) - int(b[i + c]));
+    return e / double(a.size() / 4 * 3);
+}
+
 inline ImageDiff diffImages(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int tolerance) {
     ImageDiff d;
     for (size_t i = 0; i + 3 < a.size(); i += 4) {

@@ -142,12 +142,7 @@ TEST(TiledCpu, ImportanceUsesEarlierFramesTileDepth) {
         const std::vector<uint8_t> first = t.renderImage(1);
         const std::vector<uint8_t> later = t.renderImage(3);
         ASSERT_GT(t.lab.renderer().tileLists()->droppedRefs(), 0u) << "the test needs saturated tiles";
-        auto err = [&](const std::vector<uint8_t>& img) {
-            double e = 0;
-            for (size_t i = 0; i + 3 < img.size(); i += 4)
-                for (int c = 0; c < 3; ++c) e += std::abs(int(img[i + c]) - int(ref[i + c]));
-            return e / double(img.size() / 4 * 3);
-        };
+        auto err = [&](const std::vector<uint8_t>& img) { return test::meanAbsDiff(img, ref); };
         const double eFirst = err(first), eLater = err(later), eDrop = err(drop);
         EXPECT_LT(eLater, 0.7 * eFirst) << "transparency " << transparency << ": first " << eFirst << " later " << eLater;
         EXPECT_LT(eLater, 0.85 * eDrop) << "transparency " << transparency << ": drop " << eDrop << " later " << eLater;

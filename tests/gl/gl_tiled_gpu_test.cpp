@@ -368,11 +368,6 @@ TEST(TiledGpu, ImportanceRanksByTileDepthWithDepthBoundsOff) {
     const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
     s.overflow = "importance";
     const std::vector<uint8_t> imp = test::TestLab(s).renderImage();
-    auto err = [&](const std::vector<uint8_t>& img) {
-        double e = 0;
-        for (size_t i = 0; i + 3 < img.size(); i += 4)
-            for (int c = 0; c < 3; ++c) e += std::abs(int(img[i + c]) - int(ref[i + c]));
-        return e / double(img.size() / 4 * 3);
-    };
+    auto err = [&](const std::vector<uint8_t>& img) { return test::meanAbsDiff(img, ref); };
     EXPECT_LT(err(imp), 0.85 * err(drop)) << "importance " << err(imp) << ", drop " << err(drop);
 }
