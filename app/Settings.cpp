@@ -150,9 +150,9 @@ std::string rendererNote(const Settings& s) {
             (s.cpuLayout == "texture3d" ? "; the refinement reads the compact upload, so cpu_layout texture3d does not apply" : ""));
     if (s.renderer == "tiled-gpu-atomic" && s.overflow == "importance") add("overflow importance is not implemented by the atomic tiler: using drop");
     if (s.renderer == "tiled-gpu" && s.overflow == "importance" && s.depthBounds == "off" && s.transparency)
-        add("overflow importance without depth_bounds, transparency on: the lists serve the transparent surfaces too, so they are "
-            "not ranked by the tile depth and lights floating near the camera can fill full tiles; depth_bounds minmax or bitmask "
-            "ranks (and culls) by the tile's depth");
+        add("overflow importance without depth_bounds, transparency on: full tiles keep the lights reaching the tile's opaque depth "
+            "range (a min/max pass), and the transparent surfaces get lists of their own ranked by their fragments' range (two more "
+            "passes and a second cull); culling stays off");
     if (s.renderer == "tiled-cpu" && s.overflow == "importance")
         add("overflow importance: full tiles keep the lights reaching the tile depth ranges of the newest frame the GPU finished "
             "(1-3 frames late; none in the first frame)");

@@ -154,12 +154,15 @@ void TiledGpuRenderer::configure(FrameContext& ctx) {
     const bool transparent = s.transparency && ctx.scene.hasTransparent();
     const bool rangeOk = mTransparentRangeAllowed && mRangeDraw.valid() &&
                          (ctx.targets.samples() > 1 ? mRangeMS.valid() : mRangeSS.valid());
-    mTransparentRange = transparent && rangeOk && (mDepthMode != TL_DEPTHB_OFF || mTransparentRangeAlways);
-    mTransparentLists = mTransparentRange || (transparent && mDepthMode != TL_DEPTHB_OFF);
     // Importance without depth bounds: this frame's tile depth ranges rank the lights (a light
-    // reaching no surface of the tile scores 0), culling stays off. Not with transparent surfaces
-    // drawn: they read these lists too and may lie anywhere in front of the opaque depth.
-    mImportanceDepth = mImportance && mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF && !transparent;
+    // reaching no surface of the tile scores 0), culling stays off. With transparent surfaces
+    // drawn, they get lists of their own, ranked (not culled) by the transparent fragments'
+    // range: the opaque depth says nothing about a banner in front of it. Without the range
+    // programs the one set serves both and is not ranked by depth.
+    const bool rankByDepth = mImportance && mMode == Mode::Ordered && mDepthMode == TL_DEPTHB_OFF;
+    mTransparentRange = transparent && rangeOk && (mDepthMode != TL_DEPTHB_OFF || mTransparentRangeAlways || rankByDepth);
+    mTransparentLists = mTransparentRange || (transparent && mDepthMode != TL_DEPTHB_OFF);
+    mImportanceDepth = rankByDepth && (!transparent || mTransparentRange);
     mTwoLevel = mMode == Mode::Ordered && ctx.lightCount > mTwoLevelThreshold;
     // The light rects' exact counts pay for their difference grid and two scans where they save
     // work: unbounded lists (no count pass) and frames where nearly every tile saturates (each
@@ -228,7 +231,9 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     // The opaque set's tiles (not the coarse entries), when this frame has the exact counts.
     const bool exact = mRectCounts && &set == &mOpaque && level != TL_LEVEL_COARSE && depthMode == TL_DEPTHB_OFF;
     gl::setUniform(program, "uRectCounts", exact ? 1u : 0u);
-    const bool importanceDepth = mImportanceDepth && &set == &mOpaque && level != TL_LEVEL_COARSE && depthMode == TL_DEPTHB_OFF;
+    // (the transparent set ranks only in a frame without depth bounds: then its depth mode is off too)
+    const bool importanceDepth = mImportanceDepth && (&set == &mOpaque || &set == &mTransparent) && level != TL_LEVEL_COARSE &&
+                                 depthMode == TL_DEPTHB_OFF;
     gl::setUniform(program, "uImportanceDepth", importanceDepth ? 1u : 0u);
     glUseProgram(program);
 }
@@ -263,6 +268,10 @@ void TiledGpuRenderer::depthBounds(FrameContext& ctx, GLuint depthTexture) {
 
 uint32_t TiledGpuRenderer::transparentDepthMode() const {
     if (!mTransparentRange) return TL_DEPTHB_MAX_ONLY;
+    // Importance with depth bounds off: the range ranks the transparent lists (uImportanceDepth)
+    // and culling stays off, as for the opaque lists. (tiled-deferred's transparent lists always
+    // cull by the range.)
+    if (mImportanceDepth && mDepthMode == TL_DEPTHB_OFF && !mTransparentRangeAlways) return TL_DEPTHB_OFF;
     return mTransparentCellsAllowed ? TL_DEPTHB_BITMASK : TL_DEPTHB_MINMAX;
 }
 
@@ -592,6 +601,11 @@ uint32_t TiledGpuRenderer::coarseOverflowTiles() const {
 
 std::vector<glm::vec2> TiledGpuRenderer::tileDepthBounds() const {
     if (!mRendered || mDepthMode == TL_DEPTHB_OFF) return {};
+    return mTileDepth.read(mGrid.tileCount());
+}
+
+std::vector<glm::vec2> TiledGpuRenderer::importanceTileDepth() const {
+    if (!mRendered || !mImportanceDepth || mDepthMode != TL_DEPTHB_OFF) return {};
     return mTileDepth.read(mGrid.tileCount());
 }
 

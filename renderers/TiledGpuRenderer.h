@@ -98,6 +98,10 @@ public:
     // Synchronous readback of the last frame's per-tile (zmin, zmax) view distances; empty
     // when depth bounds are off. A tile without geometry has zmin > zmax.
     std::vector<glm::vec2> tileDepthBounds() const override;
+    // The tile depth ranges importance ranked the opaque lists by with depth bounds off (this
+    // frame's min/max pass; empty when it did not run). For tests: the CPU binner given them
+    // must rank the same.
+    std::vector<glm::vec2> importanceTileDepth() const;
     GLuint tileHeaderBuffer() const override { return mRendered ? mOpaque.headers.id() : 0; }
     GLuint tileIndexBuffer() const override { return mRendered ? mOpaque.indices.id() : 0; }
     // The lists for transparent surfaces: the second set (the transparent fragments' depth

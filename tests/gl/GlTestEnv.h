@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -239,7 +240,7 @@ void expectIdenticalLists(const Lists& a, const Lists& b, const std::string& wha
 
 // The CPU binner's lists (fast variant, refineRows off: the GPU tilers test whole rects) for
 // the lab's current lights and camera under settings s.
-inline binning::TileLists cpuLists(Lab& lab, const Settings& s) {
+inline binning::TileLists cpuLists(Lab& lab, const Settings& s, std::span<const glm::vec2> tileDepth = {}) {
     binning::BinningOptions o;
     o.bounds = binning::parseBoundsMethod(s.bounds).value();
     o.overflow = binning::parseOverflowPolicy(s.overflow).value();
@@ -250,7 +251,7 @@ inline binning::TileLists cpuLists(Lab& lab, const Settings& s) {
     b.setOptions(o);
     binning::TileLists out;
     b.bin(lab.lightsWorld(), lab.viewMatrix(), lab.projMatrix(),
-          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out, {}, lab.lightPower());
+          binning::TileGrid::make(uint32_t(s.width), uint32_t(s.height), uint32_t(s.tileSize)), out, tileDepth, lab.lightPower());
     return out;
 }
 

@@ -252,7 +252,12 @@ TEST(TiledGpu, ImportanceMatchesCpu) {
             s.tileDepth = 3 + int(bi) * 4;
             room.set(s, lights, &cams[ci]);
             binning::TileLists gpu = room.renderLists();
-            binning::TileLists cpu = test::cpuLists(room.lab, s);
+            // (depth bounds off: the GPU ranks by this frame's tile depth ranges; the CPU by the same)
+            const auto* r = dynamic_cast<const TiledGpuRenderer*>(&room.lab.renderer());
+            ASSERT_NE(r, nullptr);
+            const std::vector<glm::vec2> z = r->importanceTileDepth();
+            ASSERT_EQ(z.size(), size_t(gpu.grid.tileCount()));
+            binning::TileLists cpu = test::cpuLists(room.lab, s, z);
             EXPECT_EQ(gpu.policy, binning::OverflowPolicy::Importance);
             ASSERT_GT(cpu.droppedRefs(), 0u) << describe(s, int(ci), 3);
             ListDiff d = compareLists(gpu, cpu, room.lab, s);
@@ -362,6 +367,22 @@ TEST(TiledGpu, ImportanceRanksByTileDepthWithDepthBoundsOff) {
     Settings s = test::tilerSettings("forward");
     s.width = 320, s.height = 180, s.lights = 512, s.tileDepth = 4;
     s.transparency = false;
+    const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
+    s.renderer = "tiled-gpu";
+    s.overflow = "drop";
+    const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
+    s.overflow = "importance";
+    const std::vector<uint8_t> imp = test::TestLab(s).renderImage();
+    auto err = [&](const std::vector<uint8_t>& img) { return test::meanAbsDiff(img, ref); };
+    EXPECT_LT(err(imp), 0.85 * err(drop)) << "importance " << err(imp) << ", drop " << err(drop);
+}
+
+// The same with the transparent banners drawn: the opaque lists rank by the opaque tile depth and
+// the transparent surfaces get lists of their own, ranked by the transparent fragments' range.
+TEST(TiledGpu, ImportanceRanksByDepthWithTransparencyAndDepthBoundsOff) {
+    Settings s = test::tilerSettings("forward");
+    s.width = 320, s.height = 180, s.lights = 512, s.tileDepth = 4;
+    s.transparency = true;
     const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
     s.renderer = "tiled-gpu";
     s.overflow = "drop";
