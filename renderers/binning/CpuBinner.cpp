@@ -2377,6 +2377,90 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
 // store to a sink and keep their cursors (the cursor rows have APPEND_STEP - 1 cells of slack).
 // Most spans fit one step, so the loop's exit is a branch the predictor gets right, where a loop
 // per tile mispredicted once per span (fill -35% on the landscape, 2-core AVX2 VM, session 13).
+// A direct band's appends: every rect (ascending id) appends its id to its tiles in rows lo..hi,
+// row y's cursors at cursors + (y - lo) * stride (each cursor loaded and stored whole, so store
+// forwarding always works, unlike appendSpan's overlapping vector cursors). Two kernels, the same
+// lists: Steps = a span in branch-free steps of APPEND_STEP tiles (tiles past its end store to a
+// sink and keep their cursors; cursor rows have APPEND_STEP - 1 cells of slack), so the loop's exit
+// is a branch the predictor gets right where a loop per tile mispredicts once per span (fill -35 %
+// on the landscape, session 13's AVX2 VM); Steps = false: that loop per tile, which was 1.35x
+// faster on the AVX-512 VMs of sessions 11-12 and 18 (the sink lanes' written-back cursors there
+// delay the next rect's loads of them). appendInSteps() picks one per process by timing both.
+template <bool Steps>
+inline void appendRects(const TileRect* r, const TileRect* rEnd, int lo, int hi, uint32_t* __restrict cursors,
+                        uint32_t stride, uint32_t* __restrict idx)
+{
+    [[maybe_unused]] uint32_t sink = 0;
+    for (; r != rEnd; ++r) {
+        const TileRect& l = *r;
+        const uint32_t id = l.id;
+        const int end = l.tx1 + 1;
+        for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
+            uint32_t* c = cursors + size_t(y - lo) * stride;
+            int x = l.tx0;
+            if constexpr (Steps) {
+                do {
+#pragma GCC unroll 8
+                    for (int k = 0; k < int(APPEND_STEP); ++k) {
+                        const uint32_t p = c[x + k];
+                        const bool in = x + k < end;
+                        *(in ? idx + p : &sink) = id;
+                        c[x + k] = p + in;
+                    }
+                    x += int(APPEND_STEP);
+                } while (x < end);
+            } else {
+#pragma GCC unroll 1
+                for (; x < end; ++x) idx[c[x]++] = id;
+            }
+        }
+    }
+}
+
+// Which append kernel this machine runs faster: TILELAB_CPU_APPEND=steps / scalar decides, else
+// both are timed once per process on a synthetic band like the landscape's horizon (4 rows of 120
+// tiles, 2,400 rects of 1-6 tiles by 1-4 rows, ~30k ids: ~50 us each), alternated five times, the
+// faster minimum wins (setAppendInSteps overrides). Either gives the same lists.
+static std::atomic<int> gAppendSteps{-1};   // -1: not decided yet; 0: per tile; 1: in steps
+
+void setAppendInSteps(bool steps) { gAppendSteps.store(steps ? 1 : 0, std::memory_order_relaxed); }
+
+bool appendInSteps()
+{
+    int v = gAppendSteps.load(std::memory_order_relaxed);
+    if (v >= 0) return v == 1;
+    if (const char* e = std::getenv("TILELAB_CPU_APPEND"); e && (std::strcmp(e, "steps") == 0 || std::strcmp(e, "scalar") == 0)) {
+        v = std::strcmp(e, "steps") == 0 ? 1 : 0;
+    } else {
+        constexpr uint32_t N = 120, ROWS = 4, RECTS = 2400, STRIDE = N + APPEND_STEP;
+        std::vector<TileRect> rects(RECTS);
+        std::vector<uint32_t> count(size_t(ROWS) * STRIDE, 0), start(count.size()), cur(count.size());
+        uint32_t seed = 12345u;
+        auto rnd = [&](uint32_t m) { seed = seed * 1664525u + 1013904223u; return (seed >> 8) % m; };
+        for (uint32_t i = 0; i < RECTS; ++i) {
+            const uint32_t w = 1 + rnd(6), h = 1 + rnd(4), x0 = rnd(N - w + 1), y0 = rnd(ROWS - h + 1);
+            rects[i] = {i, int16_t(x0), int16_t(y0), int16_t(x0 + w - 1), int16_t(y0 + h - 1)};
+            for (uint32_t y = y0; y < y0 + h; ++y)
+                for (uint32_t x = x0; x < x0 + w; ++x) ++count[size_t(y) * STRIDE + x];
+        }
+        uint32_t total = 0;
+        for (size_t t = 0; t < count.size(); ++t) start[t] = total, total += count[t];
+        std::vector<uint32_t> idx(total);
+        double best[2] = {1e30, 1e30};
+        for (int round = 0; round < 5; ++round)
+            for (int k = 0; k < 2; ++k) {
+                std::copy(start.begin(), start.end(), cur.begin());
+                const auto t0 = std::chrono::steady_clock::now();
+                if (k) appendRects<true>(rects.data(), rects.data() + RECTS, 0, ROWS - 1, cur.data(), STRIDE, idx.data());
+                else appendRects<false>(rects.data(), rects.data() + RECTS, 0, ROWS - 1, cur.data(), STRIDE, idx.data());
+                best[k] = std::min(best[k], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            }
+        v = best[1] < best[0] ? 1 : 0;
+    }
+    gAppendSteps.store(v, std::memory_order_relaxed);
+    return v == 1;
+}
+
 void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t yb, Scratch& s, const FrameCtx& f,
                                            TileLists& out)
 {
@@ -2391,28 +2475,10 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
     const int lo = int(r0 + ya), hi = int(r0 + yb) - 1;
     const TileRect* br = bandRects.data();
     uint32_t* __restrict idx = out.indices.data();
-    uint32_t sink = 0;
     // Every rect appends its id to its tiles in rows lo..hi (row y's cursors at cursors + y * stride).
     auto append = [&](uint32_t* __restrict cursors) {
-        for (uint32_t e = e0; e < e1; ++e) {
-            const TileRect& l = br[e];
-            const uint32_t id = l.id;
-            const int end = l.tx1 + 1;
-            for (int y = std::max(int(l.ty0), lo), y1 = std::min(int(l.ty1), hi); y <= y1; ++y) {
-                uint32_t* c = cursors + size_t(y - lo) * stride;
-                int x = l.tx0;
-                do {
-#pragma GCC unroll 8
-                    for (int k = 0; k < int(APPEND_STEP); ++k) {
-                        const uint32_t p = c[x + k];
-                        const bool in = x + k < end;
-                        *(in ? idx + p : &sink) = id;
-                        c[x + k] = p + in;
-                    }
-                    x += int(APPEND_STEP);
-                } while (x < end);
-            }
-        }
+        if (appendInSteps()) appendRects<true>(br + e0, br + e1, lo, hi, cursors, stride, idx);
+        else appendRects<false>(br + e0, br + e1, lo, hi, cursors, stride, idx);
     };
     if (bandDirect[band] == 2) {
         // countBand counted every tile (lineCand): offsets from those counts; the cursors a
@@ -2737,7 +2803,10 @@ void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx&
 }
 
 // ---- 6 CpuBinner ------------------------------------------------------------------------
-CpuBinner::CpuBinner() : mImpl(std::make_unique<Impl>()) {}
+CpuBinner::CpuBinner() : mImpl(std::make_unique<Impl>())
+{
+    appendInSteps();   // (the append kernel is timed here, once per process, not inside a frame's bin())
+}
 CpuBinner::~CpuBinner() = default;
 
 void CpuBinner::setOptions(const BinningOptions& options)

@@ -50,8 +50,9 @@
 //           appends at per-tile counts, whichever of the two cost models is cheaper for the band
 //           (short spans in crowded rows: appends; without AVX-512 or AVX2: always appends); a heavy
 //           direct band is filled in pieces of rows by several threads
-//           (TILELAB_CPU_SPLIT_BANDS=0: whole bands). Appends go in branch-free steps of 4
-//           tiles (tiles past a span's end store to a sink; cursor rows have slack). On one
+//           (TILELAB_CPU_SPLIT_BANDS=0: whole bands). Appends go tile by tile or in branch-free
+//           steps of 4 tiles (tiles past a span's end store to a sink; cursor rows have slack),
+//           whichever appendInSteps() timed faster on this CPU. On one
 //           thread, or on several with many lights (AVX-512, or AVX2 at 8 tiles per step), the
 //           per-tile counts come instead from a difference grid of the whole screen (a copy per
 //           thread, summed), four updates per rect as it is copied into its bands, then vector
@@ -160,5 +161,13 @@ private:
 // and TILELAB_CPU_AVX2 is not 0; same lists either way): tests and A/B runs turn them all off or
 // back on. Returns whether any is now in use.
 bool setVectorRowSweep(bool allowed);
+
+// The kernel of the fast variant's direct-band appends (the same lists either way): true =
+// branch-free steps of 4 tiles, false = a loop per tile; which is faster depends on the CPU (on
+// the 2-core AVX2 VM the steps, on the AVX-512 one the loop: docs/RESULTS.md, session 18). Chosen
+// once per process by timing both on a synthetic band, or by TILELAB_CPU_APPEND=steps|scalar;
+// setAppendInSteps overrides (tests, A/B runs).
+bool appendInSteps();
+void setAppendInSteps(bool steps);
 
 }  // namespace tl::binning

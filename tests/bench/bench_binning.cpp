@@ -255,6 +255,8 @@ int main(int argc, char** argv)
     benchmark::RegisterBenchmark("thread/jthread_spawn_join", jthreadSpawnJoin)->Unit(benchmark::kMicrosecond);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    // (timed on this CPU, or TILELAB_CPU_APPEND: say which, so a result names its kernel)
+    benchmark::AddCustomContext("append_kernel", tl::binning::appendInSteps() ? "steps of 4" : "per tile");
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

@@ -612,7 +612,7 @@ TEST(CpuBinnerDeterminism, FastScratchPathsMatchThesis)
 }
 
 // The vector paths (the AVX-512 row sweep, bounds and counts, or the AVX2 bounds and counts, as the
-// CPU has them) and the scalar appends / walks they replace
+// CPU has them) and the scalar appends / walks they replace (both append kernels)
 // give the same lists as the thesis loop, in order: dense scenes with deep lists (no tile full,
 // the sweep over wide rows) and shallow ones (every row saturated, the sweep stopping at depth),
 // plain rects and rows, one and two threads.
@@ -620,6 +620,7 @@ TEST(CpuBinnerDeterminism, RowSweepAndScalarPathsMatchThesis)
 {
     const bool haveSweep = setVectorRowSweep(true);
     if (!haveSweep) std::printf("note: no AVX-512 or AVX2 on this CPU: only the scalar paths run\n");
+    const bool appendKernel = appendInSteps();
     const TileGrid g = TileGrid::make(1000, 563, 16);
     for (uint32_t seed = 1; seed <= 2; ++seed) {
         const Scene s = test::randomScene(seed * 977, g, 9001);
@@ -629,16 +630,19 @@ TEST(CpuBinnerDeterminism, RowSweepAndScalarPathsMatchThesis)
                 for (bool sweep : {false, true}) {
                     if (sweep && !haveSweep) continue;
                     setVectorRowSweep(sweep);
-                    for (int threads : {1, 2}) {
-                        const TileLists b = binScene(
-                            s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, refine, threads));
-                        ASSERT_TRUE(test::sameLists(a, b)) << "sweep " << sweep << " refine " << refine << " depth " << depth
-                                                           << " threads " << threads << " seed " << seed;
-                        ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
-                        ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
-                    }
+                    for (int threads : {1, 2})
+                        for (bool steps : {false, true}) {   // (the two append kernels)
+                            setAppendInSteps(steps);
+                            const TileLists b = binScene(
+                                s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, refine, threads));
+                            ASSERT_TRUE(test::sameLists(a, b)) << "sweep " << sweep << " refine " << refine << " depth " << depth
+                                                               << " threads " << threads << " seed " << seed << " steps " << steps;
+                            ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
+                            ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
+                        }
                 }
                 setVectorRowSweep(true);
+                setAppendInSteps(appendKernel);
             }
         }
     }

@@ -171,9 +171,16 @@ TEST(TiledCpu, TransparentPanesWidenTheirTilesDepthRanges) {
         for (uint32_t tx = 0; tx < g.tilesX; ++tx) {
             const glm::vec2 r = z[g.index(tx, ty)];
             const bool covered = tx >= 6 && tx <= 7 && ty >= 4, nearIt = tx >= 5 && tx <= 8 && ty >= 3;
-            if (covered) EXPECT_NEAR(r.x, 5.0f, 1e-3f) << tx << "," << ty;
-            if (!nearIt) EXPECT_EQ(r, glm::vec2(10.0f, 11.0f)) << tx << "," << ty;   // (a tile's margin may widen)
-            if (tx == 6 && ty == 4) EXPECT_EQ(r, glm::vec2(5.0f, 5.0f)) << "the sky tile gets the pane's range";
-            else if (nearIt) EXPECT_EQ(r.y, 11.0f) << tx << "," << ty;
+            if (covered) {
+                EXPECT_NEAR(r.x, 5.0f, 1e-3f) << tx << "," << ty;
+            }
+            if (!nearIt) {
+                EXPECT_EQ(r, glm::vec2(10.0f, 11.0f)) << tx << "," << ty;   // (a tile's margin may widen)
+            }
+            if (tx == 6 && ty == 4) {
+                EXPECT_EQ(r, glm::vec2(5.0f, 5.0f)) << "the sky tile gets the pane's range";
+            } else if (nearIt) {
+                EXPECT_EQ(r.y, 11.0f) << tx << "," << ty;
+            }
         }
 }
