@@ -746,14 +746,22 @@ const Compress8 gCompress8;
 // rows [ylo, yhi]; padded to whole steps), appending to the count[x] ids it has (lights of
 // earlier calls had lower ids), keeping at most `depth` per tile. Returns the tiles not full.
 // Running (a direct band, see countBand: every tile starts empty and gets all its lights in this
-// one call): tile x's list starts where tile x-1's ended, at `pos`, and offset[x] is written.
+// one call, no list reaches depth): tile x's list starts where tile x-1's ended, at `pos`, and
+// offset[x] is written; steps are stored whole while they end before `end` (the row's extent:
+// the slots past a tile's count are later tiles', written after), masked after -- the masked
+// stores made the courtyard 2000's frame ~9 % slower on session 18's AVX-512 VM.
 template <bool RowTest, bool Running>
 __attribute__((target("avx512f,popcnt"))) inline uint32_t
 sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const int32_t* lo, const int32_t* hi,
                  const int32_t* ylo, const int32_t* yhi, uint32_t m, uint32_t depth,
                  std::conditional_t<Running, uint32_t*, const uint32_t*> offset, uint32_t* count, uint32_t* idx,
-                 uint32_t& pos)
+                 uint32_t& pos, uint32_t end = 0)
 {
+#define TL_PUT(at, p, w)                                                                                       \
+    do {                                                                                                       \
+        if ((at) + ROW_SWEEP_LANES <= end) _mm512_storeu_si512(idx + (at), (w));                               \
+        else _mm512_mask_storeu_epi32(idx + (at), __mmask16((1u << (p)) - 1u), (w));                           \
+    } while (0)
     const __m512i vy = _mm512_set1_epi32(y);
 #define TL_COVERS(c, vx)                                                                                       \
     (__mmask16(_mm512_cmple_epi32_mask(_mm512_loadu_si512(lo + (c)), vx) &                                     \
@@ -780,12 +788,12 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
                 offset[x] = pos;
                 const __mmask16 in0 = _mm512_cmple_epi32_mask(lo0, vx) & _mm512_cmpge_epi32_mask(hi0, vx);
                 const uint32_t p0 = uint32_t(__builtin_popcount(in0));
-                _mm512_mask_storeu_epi32(idx + pos, __mmask16((1u << p0) - 1u), _mm512_maskz_compress_epi32(in0, id0));
+                TL_PUT(pos, p0, _mm512_maskz_compress_epi32(in0, id0));
                 uint32_t k = p0;
                 if (two) {
                     const __mmask16 in1 = _mm512_cmple_epi32_mask(lo1, vx) & _mm512_cmpge_epi32_mask(hi1, vx);
                     const uint32_t p1 = uint32_t(__builtin_popcount(in1));
-                    _mm512_mask_storeu_epi32(idx + pos + k, __mmask16((1u << p1) - 1u), _mm512_maskz_compress_epi32(in1, id1));
+                    TL_PUT(pos + k, p1, _mm512_maskz_compress_epi32(in1, id1));
                     k += p1;
                 }
                 count[x] = k;
@@ -802,6 +810,14 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
         uint32_t* o = idx + offset[x];
         // Whole steps while a step cannot pass the depth (the running length is the only
         // loop-carried value), then steps clamped to the room left.
+        if constexpr (Running) {
+            for (; c < m; c += ROW_SWEEP_LANES) {   // (a direct band: no list reaches depth)
+                const __mmask16 in = TL_COVERS(c, vx);
+                const uint32_t p = uint32_t(__builtin_popcount(in));
+                TL_PUT(pos + k, p, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(id + c)));
+                k += p;
+            }
+        }
         for (; c < m && k + ROW_SWEEP_LANES <= depth; c += ROW_SWEEP_LANES) {
             const __mmask16 in = TL_COVERS(c, vx);
             const uint32_t p = uint32_t(__builtin_popcount(in));
@@ -821,6 +837,7 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
         open += k < depth;
     }
 #undef TL_COVERS
+#undef TL_PUT
     return open;
 }
 
@@ -1103,7 +1120,7 @@ inline void sweepRowLists(Scratch& s, uint32_t m, int32_t y, uint32_t n, uint32_
 __attribute__((target("avx512f,popcnt"))) void sweepBandDirectAvx512(Scratch& s, uint32_t m, uint32_t r0, uint32_t ya,
                                                                   uint32_t yb, bool piece, uint32_t n, uint32_t depth,
                                                                   uint32_t segment, uint32_t* offset, uint32_t* count,
-                                                                  uint32_t* idx, uint32_t* rowPos)
+                                                                  uint32_t* idx, uint32_t* rowPos, const uint32_t* rowEnd)
 {
     const uint32_t* ids = s.swId.data();
     const int32_t *x0 = s.swX0.data(), *x1 = s.swX1.data(), *y0 = s.swY0.data(), *y1 = s.swY1.data();
@@ -1152,7 +1169,7 @@ __attribute__((target("avx512f,popcnt"))) void sweepBandDirectAvx512(Scratch& s,
             padSweep(rid, rx0, rx1, mr);
             uint32_t pos = rowPos[y];   // (in a register across the tiles, not through memory)
             sweepTilesAvx512<false, true>(seg, end, int32_t(r0 + y), rid, rx0, rx1, nullptr, nullptr, mr, depth,
-                                          offset + size_t(y) * n, count + size_t(y) * n, idx, pos);
+                                          offset + size_t(y) * n, count + size_t(y) * n, idx, pos, rowEnd[y]);
             rowPos[y] = pos;
         }
     }
@@ -2359,7 +2376,7 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     const uint32_t nr = std::min(g.tilesY, r0 + bandRows) - r0;
     if (wide)
         sweepBandDirectAvx512(s, ne, r0, ya, yb, ya > 0 || yb < nr, n, f.depth, segment, offset, count,
-                              out.indices.data(), rowPos);
+                              out.indices.data(), rowPos, rowEnd);
     else
         sweepBandDirectAvx2(s, ne, r0, ya, yb, ya > 0 || yb < nr, n, segment, offset, count, out.indices.data(), rowPos,
                             rowEnd);
