@@ -2334,8 +2334,7 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     const uint32_t ne = bandStart[band + 1] - bandStart[band];
     uint32_t* offset = out.offset.data() + size_t(r0) * n;
     uint32_t* count = out.count.data() + size_t(r0) * n;
-    // Whole rows, or segments of 4 to 64 tiles, by planRowSweep's step costs (a gather step, five
-    // compressed stores, counted 12): every tile tests all the band's rects, or each segment
+    // Whole rows, or segments of 4 to 64 tiles, by the step costs below: every tile tests all the band's rects, or each segment
     // gathers its rects once and its tiles test only those. A rect of w tiles overlaps about
     // (w + S - 1) / S segments of S tiles.
     const bool wide = rowSweepEnabled();
@@ -2343,10 +2342,17 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     auto steps = [lanes](uint64_t lights) { return (lights + lanes - 1) / lanes; };
     const uint64_t tiles = uint64_t(yb - ya) * n;
     uint32_t segment = n;
-    // (AVX2, steps of 8: 3 and 8 a step against the appends' units, fitted on the 2-core AVX2 VM of
+    // The sweep's and the appends' costs in one unit, fitted to measured per-band times:
+    // AVX-512 (steps of 16) on the 2-core AVX-512 VM of session 18, least squares over both scenes'
+    // direct bands at 2000 lights, swept at segments of 8-32 tiles and appended: a tile step 3.4
+    // TSC ticks, a segment's gather step 29, an appended id 1.08 and a rect 1.9 -- in eighths of an
+    // id: 25, 217, 8 and 14. (Session 11's 5 / 12 and 1 / 3 omitted the per-row gathers and chose
+    // 8-tile segments for the courtyard's bands, 20 % slower there than 16; over the 28 bands the
+    // fit's choices come within 3 % of the fastest option, the old ones 16 %.) AVX2 (steps of 8):
+    // 3 and 8 a step against appends' 1 per id and 3 per rect, fitted on the 2-core AVX2 VM of
     // session 13, where appends cost ~4 ticks an id: the courtyard's bands sweep, the landscape's
-    // horizon bands still append; 5 / 12 left the courtyard on appends, 2x slower.)
-    const uint64_t stp = wide ? 5 : 3, gat = wide ? 12 : 8;
+    // horizon bands still append; 5 / 12 left the courtyard on appends, 2x slower.
+    const uint64_t stp = wide ? 25 : 3, gat = wide ? 217 : 8, perId = wide ? 8 : 1, perRect = wide ? 14 : 3;
     uint64_t best = stp * tiles * steps(ne);
     for (uint32_t w = 4; w <= 64 && w < n; w *= 2) {
         const uint64_t segments = (n + w - 1) / w;
@@ -2354,13 +2360,13 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
         const uint64_t cost = gat * segments * steps(ne) + stp * tiles * steps(perSegment);
         if (cost < best) best = cost, segment = w;
     }
-    // Or by appends (fillBandDirectAppend), in the same units: 1 per id it stores and 3 per rect
-    // (its counts and its loop), measured beside the sweep on the 2-core AVX-512 VM (session 11;
-    // both models then read about 1.3 TSC ticks per unit). Short spans in crowded rows (the
-    // landscape's horizon) append faster; long spans (the courtyard) sweep faster.
+    // Or by appends (fillBandDirectAppend), in the same units: perId per id it stores and perRect
+    // per rect (its counts and its loop). Short spans in crowded rows (the landscape's horizon)
+    // append faster; long spans (the courtyard) sweep faster.
     uint64_t kept = 0;
     for (uint32_t y = ya; y < yb; ++y) kept += rowStats[r0 + y].kept;
-    if (ne == 0 || (!wide && !avx2Enabled()) || kept + 3 * uint64_t(ne) < best) return fillBandDirectAppend(band, ya, yb, s, f, out);
+    if (ne == 0 || (!wide && !avx2Enabled()) || perId * kept + perRect * uint64_t(ne) < best)
+        return fillBandDirectAppend(band, ya, yb, s, f, out);
     std::fill(out.dropped.data() + size_t(r0 + ya) * n, out.dropped.data() + size_t(r0 + yb) * n, 0u);
     // The band's lists lie row after row (each row's extent: the widths of the rects covering it).
     uint32_t rowPos[BAND_ROWS], rowEnd[BAND_ROWS];
