@@ -2441,10 +2441,11 @@ inline void appendRects(const TileRect* r, const TileRect* rEnd, int lo, int hi,
 }
 
 // Which append kernel this machine runs faster: TILELAB_CPU_APPEND=steps / scalar decides, else
-// both are timed once per process on a synthetic band like the landscape's horizon (4 rows of 120
-// tiles, 2,400 rects of 1-6 tiles by 1-4 rows, ~30k ids: ~50 us each), alternated five times, the
-// faster minimum wins (setAppendInSteps overrides). Either gives the same lists.
+// both are timed once per process on a synthetic band like the landscape's horizon (below; ~20 us
+// a run, 21 rounds: well under a millisecond), the median ratio decides (setAppendInSteps
+// overrides). Either gives the same lists.
 static std::atomic<int> gAppendSteps{-1};   // -1: not decided yet; 0: per tile; 1: in steps
+static std::atomic<double> gAppendRatio{0.0};   // the timing's steps / per-tile ratio (0: not timed)
 
 void setAppendInSteps(bool steps) { gAppendSteps.store(steps ? 1 : 0, std::memory_order_relaxed); }
 
@@ -2455,13 +2456,18 @@ bool appendInSteps()
     if (const char* e = std::getenv("TILELAB_CPU_APPEND"); e && (std::strcmp(e, "steps") == 0 || std::strcmp(e, "scalar") == 0)) {
         v = std::strcmp(e, "steps") == 0 ? 1 : 0;
     } else {
-        constexpr uint32_t N = 120, ROWS = 4, RECTS = 2400, STRIDE = N + APPEND_STEP;
+        // A band like the landscape's horizon at 2000 lights (its measured rects: ~1,300 per band
+        // of 4 rows x 120 tiles, widths mostly 2-5 tiles with a tail to 20, 1-4 rows; ~13k ids).
+        constexpr uint32_t N = 120, ROWS = 4, RECTS = 1300, STRIDE = N + APPEND_STEP;
+        static constexpr uint8_t widths[32] = {1, 2, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 4, 4, 4,
+                                               4, 4, 4, 5, 5, 5, 6, 6, 7, 8, 11, 16};
+        static constexpr uint8_t heights[8] = {1, 1, 1, 2, 2, 2, 3, 4};
         std::vector<TileRect> rects(RECTS);
         std::vector<uint32_t> count(size_t(ROWS) * STRIDE, 0), start(count.size()), cur(count.size());
         uint32_t seed = 12345u;
         auto rnd = [&](uint32_t m) { seed = seed * 1664525u + 1013904223u; return (seed >> 8) % m; };
         for (uint32_t i = 0; i < RECTS; ++i) {
-            const uint32_t w = 1 + rnd(6), h = 1 + rnd(4), x0 = rnd(N - w + 1), y0 = rnd(ROWS - h + 1);
+            const uint32_t w = widths[rnd(32)], h = heights[rnd(8)], x0 = rnd(N - w + 1), y0 = rnd(ROWS - h + 1);
             rects[i] = {i, int16_t(x0), int16_t(y0), int16_t(x0 + w - 1), int16_t(y0 + h - 1)};
             for (uint32_t y = y0; y < y0 + h; ++y)
                 for (uint32_t x = x0; x < x0 + w; ++x) ++count[size_t(y) * STRIDE + x];
@@ -2469,20 +2475,31 @@ bool appendInSteps()
         uint32_t total = 0;
         for (size_t t = 0; t < count.size(); ++t) start[t] = total, total += count[t];
         std::vector<uint32_t> idx(total);
-        double best[2] = {1e30, 1e30};
-        for (int round = 0; round < 5; ++round)
-            for (int k = 0; k < 2; ++k) {
-                std::copy(start.begin(), start.end(), cur.begin());
-                const auto t0 = std::chrono::steady_clock::now();
-                if (k) appendRects<true>(rects.data(), rects.data() + RECTS, 0, ROWS - 1, cur.data(), STRIDE, idx.data());
-                else appendRects<false>(rects.data(), rects.data() + RECTS, 0, ROWS - 1, cur.data(), STRIDE, idx.data());
-                best[k] = std::min(best[k], std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-            }
-        v = best[1] < best[0] ? 1 : 0;
+        auto run = [&](bool steps) {
+            std::copy(start.begin(), start.end(), cur.begin());
+            const auto t0 = std::chrono::steady_clock::now();
+            if (steps) appendRects<true>(rects.data(), rects.data() + RECTS, 0, ROWS - 1, cur.data(), STRIDE, idx.data());
+            else appendRects<false>(rects.data(), rects.data() + RECTS, 0, ROWS - 1, cur.data(), STRIDE, idx.data());
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
+        // Rounds of both, back to back in alternating order; the median of the rounds' ratios
+        // (a clock ramping up, or another process, slows both kernels of a round alike).
+        std::vector<double> ratio;
+        run(false), run(true);   // (warm-up)
+        for (int round = 0; round < 21; ++round) {
+            const bool stepsFirst = round & 1;
+            const double a = run(stepsFirst), b = run(!stepsFirst);
+            ratio.push_back(stepsFirst ? a / b : b / a);   // steps / per tile
+        }
+        std::nth_element(ratio.begin(), ratio.begin() + 10, ratio.end());
+        gAppendRatio.store(ratio[10], std::memory_order_relaxed);
+        v = ratio[10] < 1.0 ? 1 : 0;
     }
     gAppendSteps.store(v, std::memory_order_relaxed);
     return v == 1;
 }
+
+double appendStepsRatio() { return appendInSteps(), gAppendRatio.load(std::memory_order_relaxed); }
 
 void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t yb, Scratch& s, const FrameCtx& f,
                                            TileLists& out)

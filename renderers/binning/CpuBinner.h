@@ -169,5 +169,6 @@ bool setVectorRowSweep(bool allowed);
 // setAppendInSteps overrides (tests, A/B runs).
 bool appendInSteps();
 void setAppendInSteps(bool steps);
+double appendStepsRatio();   // the timing's steps / per-tile time ratio (0 when not timed)
 
 }  // namespace tl::binning

@@ -256,7 +256,9 @@ int main(int argc, char** argv)
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     // (timed on this CPU, or TILELAB_CPU_APPEND: say which, so a result names its kernel)
-    benchmark::AddCustomContext("append_kernel", tl::binning::appendInSteps() ? "steps of 4" : "per tile");
+    const double ratio = tl::binning::appendStepsRatio();
+    benchmark::AddCustomContext("append_kernel", std::string(tl::binning::appendInSteps() ? "steps of 4" : "per tile") +
+                                                     (ratio > 0.0 ? " (timed: steps / per tile = " + std::to_string(ratio) + ")" : " (set)"));
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;
