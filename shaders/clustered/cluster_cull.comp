@@ -30,7 +30,7 @@
 
 layout(local_size_x = TL_CULL_GROUP_SIZE) in;
 
-layout(std430, binding = 1) readonly buffer ClusterHeaderBlock { GpuTileHeader clusterHeaders[]; };
+layout(std430, binding = 1) buffer ClusterHeaderBlock { GpuTileHeader clusterHeaders[]; };   // (importance may shorten a list)
 layout(std430, binding = 2) writeonly buffer ClusterIndexBlock { uint clusterIndices[]; };
 layout(std430, binding = 5) writeonly buffer ClusterCountBlock { uint clusterCounts[]; };
 layout(std430, binding = 10) readonly buffer ClusterOccupancyBlock { uvec2 occupancy[]; };
@@ -81,10 +81,11 @@ uint importanceIn(uint id, uvec2 tile, uint k) {
     if (k < (rec.z & 0xffu) || k > (rec.z >> 8u)) return NOT_CANDIDATE;
     vec4 L = lights[id].posRadius;
     bool visible;
-    vec4 rect;
-    vec3 c;
+    precise vec4 rect;   // (precise: the same bits in every pass, see tileImportance)
+    precise vec3 c;
     lightTileRect(L, visible, rect, c);
-    return floatBitsToUint(tileImportance(rect, c, L.w, tl_lightPower(lights[id].colorIntensity), tile));
+    precise float imp = tileImportance(rect, c, L.w, tl_lightPower(lights[id].colorIntensity), tile);
+    return floatBitsToUint(imp);
 }
 
 // TL_LEVEL_COARSE: count (pass COUNT) or write (pass FILL, at the scanned offsets) the coarse
@@ -257,6 +258,10 @@ void main() {
                 keptBase += keptTotal;
                 eqBase += eqTotal;
             }
+            // The list is what the rewrite wrote (as tile_cull.comp: never unwritten slots, should
+            // the passes ever classify a light differently).
+            if (lid == 0u && keptBase < h.y) clusterHeaders[clusterIndex(t, k)].data = uvec4(h.x, keptBase, h.y + h.z - keptBase, h.w);
+            barrier();
         }
     }
     if (uPass == TL_PASS_COUNT && lid < uSlices) clusterCounts[clusterIndex(t, lid)] = sBase[lid];

@@ -110,15 +110,16 @@ bool testStaged(uvec4 range, uint t, out uint impBits) {
     impBits = 0u;
     if (hit && uPass == TL_PASS_IMPORTANCE) {
         vec4 L = sLights[gl_LocalInvocationID.x];
-        vec4 rect;
-        vec3 c;
+        precise vec4 rect;
+        precise vec3 c;
         bool v;
         lightTileRect(L, v, rect, c);
-        float imp = tileImportance(rect, c, L.w, sPower[gl_LocalInvocationID.x], range.xy);
+        precise float imp = tileImportance(rect, c, L.w, sPower[gl_LocalInvocationID.x], range.xy);
         if (uImportanceDepth != 0u) {   // (depth bounds off: the range only ranks, it does not cull)
             float zmin = uintBitsToFloat(tileDepth[t].x), zmax = uintBitsToFloat(tileDepth[t].y);
-            float d = uintBitsToFloat(rec.z), pad = TL_DEPTH_PAD * (abs(d) + L.w);
-            if (zmin > zmax || d + L.w + pad < zmin || d - L.w - pad > zmax) imp = 0.0;
+            precise float d = uintBitsToFloat(rec.z), pad = TL_DEPTH_PAD * (abs(d) + L.w);
+            precise float hiD = d + L.w + pad, loD = d - L.w - pad;   // (precise: see tileImportance)
+            if (zmin > zmax || hiD < zmin || loD > zmax) imp = 0.0;
         }
         impBits = floatBitsToUint(imp);
     }
@@ -195,6 +196,7 @@ void main() {
         base += sTail;
     }
 
+    uint rewritten = uDepth;
     if (uPass == TL_PASS_IMPORTANCE && base > uDepth) {
         // Radix select of the D-th largest importance among this tile's lights.
         uint prefix = 0u, mask = 0u, need = uDepth;
@@ -239,15 +241,18 @@ void main() {
             uint eqIncl = scanInclusive(eq ? 1u : 0u, eqTotal);
             bool keep = above || (eq && eqBase + eqIncl - 1u < need);
             uint keptIncl = scanInclusive(keep ? 1u : 0u, keptTotal);
-            if (keep) tileIndices[offset + keptBase + keptIncl - 1u] = id;
+            if (keep && keptBase + keptIncl - 1u < uDepth) tileIndices[offset + keptBase + keptIncl - 1u] = id;
             keptBase += keptTotal;
             eqBase += eqTotal;
         }
+        // The list is what the rewrite wrote (never a stale id of the first pass, should the
+        // passes ever classify a light differently): D ids when they agree.
+        rewritten = min(keptBase, uDepth);
     }
 
     if (lid == 0u) {
         if (uPass == TL_PASS_DROP || uPass == TL_PASS_IMPORTANCE) {
-            uint kept = min(base, uDepth);
+            uint kept = min(min(base, uDepth), rewritten);
             tileHeaders[t].data = uvec4(offset, kept, base - kept, 0u);
         } else if (uPass == TL_PASS_COUNT) {
             tileCounts[t] = base;

@@ -112,12 +112,17 @@ ivec4 recordTileRect(uvec4 rec) {
 // Importance of a light for tile (tx, ty), as CpuBinner's tileImportance without row
 // refinement: coverage of the tile by the light's rect * r / max(|c|, near) * its power
 // (tl_lightPower).
+// precise: the selection computes a light's importance again in every pass over the tile
+// (count, four radix histograms, the rewrite); each call site must give the same bits, which
+// fused multiply-adds contracted differently per inlined site do not guarantee (on an H200 a
+// tile's passes disagreed and its list kept stale ids).
 float tileImportance(vec4 rect, vec3 c, float r, float power, uvec2 tile) {
-    vec4 t = tl_tilePixelRect(tile.x, tile.y, uFrame.viewport.z, vec2(uFrame.viewport.xy));
-    float ox = max(0.0, min(rect.z, t.z) - max(rect.x, t.x)) / (t.z - t.x);
-    float oy = max(0.0, min(rect.w, t.w) - max(rect.y, t.y)) / (t.w - t.y);
-    float weight = r / max(length(c), tl_projNearFar(uFrame.proj).x) * power;
-    return ox * oy * weight;
+    precise vec4 t = tl_tilePixelRect(tile.x, tile.y, uFrame.viewport.z, vec2(uFrame.viewport.xy));
+    precise float ox = max(0.0, min(rect.z, t.z) - max(rect.x, t.x)) / (t.z - t.x);
+    precise float oy = max(0.0, min(rect.w, t.w) - max(rect.y, t.y)) / (t.w - t.y);
+    precise float weight = r / max(length(c), tl_projNearFar(uFrame.proj).x) * power;
+    precise float imp = ox * oy * weight;
+    return imp;
 }
 
 #endif
