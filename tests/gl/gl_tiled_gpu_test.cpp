@@ -359,36 +359,24 @@ TEST(TiledGpu, OverflowWritesNothingPastTheLists) {
     }
 }
 
-// Importance with depth bounds off and no transparent surfaces drawn: this frame's tile depth
-// ranges rank the lights (culling stays off), so at tile depth 4 in the atrium full tiles keep the
-// lights that reach their surfaces: the image is much closer to forward than drop's, and the same
-// as with depth bounds minmax ranking.
+// Importance with depth bounds off: this frame's tile depth ranges rank the lights (culling stays
+// off), so at tile depth 4 in the atrium full tiles keep the lights that reach their surfaces: the
+// image is much closer to forward than drop's. With the transparent banners drawn, the opaque
+// lists rank by the opaque tile depth and the banners get lists of their own, ranked by their
+// fragments' range (before session 18 that case was not ranked: 47.8 against drop's 39.4).
 TEST(TiledGpu, ImportanceRanksByTileDepthWithDepthBoundsOff) {
-    Settings s = test::tilerSettings("forward");
-    s.width = 320, s.height = 180, s.lights = 512, s.tileDepth = 4;
-    s.transparency = false;
-    const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
-    s.renderer = "tiled-gpu";
-    s.overflow = "drop";
-    const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
-    s.overflow = "importance";
-    const std::vector<uint8_t> imp = test::TestLab(s).renderImage();
-    auto err = [&](const std::vector<uint8_t>& img) { return test::meanAbsDiff(img, ref); };
-    EXPECT_LT(err(imp), 0.85 * err(drop)) << "importance " << err(imp) << ", drop " << err(drop);
-}
-
-// The same with the transparent banners drawn: the opaque lists rank by the opaque tile depth and
-// the transparent surfaces get lists of their own, ranked by the transparent fragments' range.
-TEST(TiledGpu, ImportanceRanksByDepthWithTransparencyAndDepthBoundsOff) {
-    Settings s = test::tilerSettings("forward");
-    s.width = 320, s.height = 180, s.lights = 512, s.tileDepth = 4;
-    s.transparency = true;
-    const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
-    s.renderer = "tiled-gpu";
-    s.overflow = "drop";
-    const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
-    s.overflow = "importance";
-    const std::vector<uint8_t> imp = test::TestLab(s).renderImage();
-    auto err = [&](const std::vector<uint8_t>& img) { return test::meanAbsDiff(img, ref); };
-    EXPECT_LT(err(imp), 0.85 * err(drop)) << "importance " << err(imp) << ", drop " << err(drop);
+    for (bool transparency : {false, true}) {
+        Settings s = test::tilerSettings("forward");
+        s.width = 320, s.height = 180, s.lights = 512, s.tileDepth = 4;
+        s.transparency = transparency;
+        const std::vector<uint8_t> ref = test::TestLab(s).renderImage();
+        s.renderer = "tiled-gpu";
+        s.overflow = "drop";
+        const std::vector<uint8_t> drop = test::TestLab(s).renderImage();
+        s.overflow = "importance";
+        const std::vector<uint8_t> imp = test::TestLab(s).renderImage();
+        auto err = [&](const std::vector<uint8_t>& img) { return test::meanAbsDiff(img, ref); };
+        EXPECT_LT(err(imp), 0.85 * err(drop)) << "transparency " << transparency << ": importance " << err(imp) << ", drop "
+                                              << err(drop);
+    }
 }
