@@ -14,6 +14,7 @@
 //   - the exact per-tile counts from the light rects (depth bounds off) give the lists, dropped
 //     and visible counts of the tested counts, one and two levels
 // Small sizes (160 x 96) and the test room keep llvmpipe fast.
+#include <epoxy/gl.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -392,7 +393,9 @@ TEST(TwoLevel, RectCountsOnlyWhereTheyPay) {
         s.tileDepth = c.depth;
         room.set(s, lights, nullptr);
         TiledGpuRenderer& g = *gpuOf(room.lab);
-        for (int f = 0; f < 6; ++f) room.lab.frame(0);   // (the stats arrive a few frames late)
+        // (the stats arrive a few frames late, read back without waiting: finish each frame so
+        // they are back by the next on any GPU -- llvmpipe finishes them anyway)
+        for (int f = 0; f < 6; ++f) room.lab.frame(0), glFinish();
         EXPECT_EQ(g.usedRectCounts(), c.want) << c.overflow << " D=" << c.depth << ", saturated tiles "
                                               << room.lab.history().back().stats.saturatedTiles;
     }
