@@ -128,12 +128,19 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
         glTextureParameteri(mTex3d.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         mTexW = tx; mTexH = ty; mTexD = depth + 1; mTex16 = use16;
     }
-    size_t layer = size_t(tx) * ty;
-    size_t n = layer * size_t(mTexD);
+    const size_t layer = size_t(tx) * ty;
+    // Only layers 0 .. (the longest list this frame) are built and uploaded: the shader reads a
+    // tile's layers 1..count, so the slots past a tile's count -- and the layers above the
+    // longest list, left from earlier frames -- are never read and need neither zeroing nor
+    // uploading (at 1024 Sponza lights, depth 512: ~1/4 of the volume).
+    uint32_t longest = 0;
+    for (size_t t = 0; t < layer; ++t) longest = std::max(longest, mLists.count[t]);
+    const int layers = int(std::min<uint32_t>(longest, uint32_t(depth))) + 1;
+    const size_t n = layer * size_t(layers);
     // Built layer-major in client memory (scattered writes), then one sequential copy into the
     // staging slot the texture upload reads as a pixel-unpack buffer.
     auto fill = [&](auto& data) {
-        data.assign(n, 0);
+        if (data.size() < n) data.resize(n);
         for (size_t t = 0; t < layer; ++t) {
             uint32_t c = std::min<uint32_t>(mLists.count[t], uint32_t(depth));
             data[t] = decltype(data[0] + 0)(c);
@@ -150,11 +157,11 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
     if (void* p = mTexStaging.begin(bytes)) {
         std::memcpy(p, data, bytes);
         glBindBuffer(GL_PIXEL_UNPACK_BUFFER, mTexStaging.buffer());
-        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, type, nullptr);
+        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, layers, GL_RED_INTEGER, type, nullptr);
         glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
         mTexStaging.end();
     } else {
-        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, mTexD, GL_RED_INTEGER, type, data);
+        glTextureSubImage3D(mTex3d.id(), 0, 0, 0, 0, tx, ty, layers, GL_RED_INTEGER, type, data);
     }
     glBindTextureUnit(TL_TEX_TILE3D, mTex3d.id());
     double headerWait = 0;
@@ -162,7 +169,7 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
     ctx.stats.uploadWaitMs = mTexStaging.waitMs() + headerWait;
     ctx.stats.uploadMs = msSince(t0) - ctx.stats.uploadWaitMs;
     ctx.stats.uploadBytes = double(bytes + headerBytes);
-    ctx.stats.tileMemoryBytes = double(bytes);
+    ctx.stats.tileMemoryBytes = double(layer * size_t(mTexD) * (use16 ? 2 : 4));   // (the whole texture)
 }
 
 std::span<const glm::vec2> TiledCpuRenderer::lastTileDepth(const FrameContext& ctx, const binning::TileGrid& grid) {

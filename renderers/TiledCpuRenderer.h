@@ -50,6 +50,10 @@ public:
     GLuint tileHeaderBuffer() const override;
     GLuint tileIndexBuffer() const override;
     std::vector<glm::vec2> tileDepthBounds() const override;
+    // The thesis layout's 3D texture (cpu_layout texture3d; 0 before its first upload) and its
+    // depth in layers: layer 0 the counts, 1..count the ids. For tests.
+    GLuint listTexture() const { return mTex3d.id(); }
+    int listTextureLayers() const { return mTexD; }
 
     // Only the CPU binning (timed into cpu_tiling_ms), no upload, no shading: the shadow run
     // of the tiler comparison (TiledAutoRenderer).

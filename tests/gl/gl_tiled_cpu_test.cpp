@@ -92,6 +92,41 @@ TEST(TiledCpu, DifferencesOnlyInTilesThatDropped) {
     EXPECT_EQ(outside, 0) << "pixels differ in tiles that dropped nothing";
 }
 
+// cpu_layout texture3d: the texture holds, per tile, the count in layer 0 and exactly the
+// tile's list in layers 1..count (read back whole), and the layers above the longest list are
+// not uploaded (they keep an earlier frame's contents: a frame with more lights first, then one
+// with fewer -- the shader never reads past a count).
+TEST(TiledCpu, Texture3dHoldsTheListsExactly) {
+    Settings s = base();
+    s.renderer = "tiled-cpu";
+    s.cpuLayout = "texture3d";
+    s.tileDepth = 24;
+    test::TestLab t(s, test::roomLights(400, 11, 1.5f, 3.5f));
+    t.renderLists();
+    for (uint32_t lights : {400u, 60u}) {
+        t.set(s, test::roomLights(lights, 11, 1.5f, 3.5f), nullptr);
+        const binning::TileLists l = t.renderLists();
+        const auto* r = dynamic_cast<const TiledCpuRenderer*>(&t.lab.renderer());
+        ASSERT_NE(r, nullptr);
+        ASSERT_NE(r->listTexture(), 0u);
+        const uint32_t tx = l.grid.tilesX, ty = l.grid.tilesY, layers = uint32_t(r->listTextureLayers());
+        ASSERT_EQ(layers, 25u);
+        std::vector<uint16_t> tex(size_t(tx) * ty * layers);   // (fewer than 65536 lights: 16-bit)
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);   // (rows of 13 tiles: 26 bytes)
+        glGetTextureImage(r->listTexture(), 0, GL_RED_INTEGER, GL_UNSIGNED_SHORT, GLsizei(tex.size() * 2), tex.data());
+        ASSERT_EQ(glGetError(), GLenum(GL_NO_ERROR));
+        uint32_t longest = 0;
+        for (uint32_t t0 = 0; t0 < tx * ty; ++t0) {
+            const auto list = l.list(t0);
+            longest = std::max<uint32_t>(longest, uint32_t(list.size()));
+            ASSERT_EQ(tex[t0], list.size()) << lights << " lights, tile " << t0;
+            for (size_t i = 0; i < list.size(); ++i)
+                ASSERT_EQ(tex[(i + 1) * tx * ty + t0], list[i]) << lights << " lights, tile " << t0 << " slot " << i;
+        }
+        EXPECT_GE(longest, 2u) << "the test needs lists";
+    }
+}
+
 // row_spans: off, the renderer's lists are the whole-rect lists (the binner with refineRows off,
 // as sets); on, a subset of them with fewer entries; the image is forward's either way.
 TEST(TiledCpu, RowSpansSettingNarrowsTheLists) {
