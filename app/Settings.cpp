@@ -152,7 +152,7 @@ std::string rendererNote(const Settings& s) {
     if (s.renderer == "tiled-gpu" && s.overflow == "importance" && s.depthBounds == "off" && s.transparency)
         add("overflow importance without depth_bounds, transparency on: full tiles keep the lights reaching the tile's opaque depth "
             "range (a min/max pass), and the transparent surfaces get lists of their own ranked by their fragments' range (two more "
-            "passes and a second cull); culling stays off");
+            "passes and a second cull; where the range programs are unavailable neither is ranked by depth); culling stays off");
     if (s.renderer == "tiled-cpu" && s.overflow == "importance")
         add("overflow importance: full tiles keep the lights reaching the tile depth ranges of the newest frame the GPU finished "
             "(1-3 frames late; none in the first frame)");

@@ -231,7 +231,8 @@ void TiledGpuRenderer::bindCullBuffers(GLuint program, uint32_t pass, const List
     // The opaque set's tiles (not the coarse entries), when this frame has the exact counts.
     const bool exact = mRectCounts && &set == &mOpaque && level != TL_LEVEL_COARSE && depthMode == TL_DEPTHB_OFF;
     gl::setUniform(program, "uRectCounts", exact ? 1u : 0u);
-    // (the transparent set ranks only in a frame without depth bounds: then its depth mode is off too)
+    // (the transparent set ranks only when its own depth mode is off: importance without depth
+    // bounds, not tiled-deferred's, which culls by the range)
     const bool importanceDepth = mImportanceDepth && (&set == &mOpaque || &set == &mTransparent) && level != TL_LEVEL_COARSE &&
                                  depthMode == TL_DEPTHB_OFF;
     gl::setUniform(program, "uImportanceDepth", importanceDepth ? 1u : 0u);

@@ -105,8 +105,9 @@ public:
     GLuint tileHeaderBuffer() const override { return mRendered ? mOpaque.headers.id() : 0; }
     GLuint tileIndexBuffer() const override { return mRendered ? mOpaque.indices.id() : 0; }
     // The lists for transparent surfaces: the second set (the transparent fragments' depth
-    // range, or the max bound only) when the frame built one (depth bounds, or
-    // setTransparentRangeAlways), else the opaque set (no depth bounds: valid for any surface).
+    // range, or the max bound only) when the frame built one (depth bounds, importance ranking
+    // without them, or setTransparentRangeAlways), else the opaque set (no depth bounds: valid for
+    // any surface).
     // A second set is not valid for opaque surfaces.
     GLuint transparentHeaderBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.headers.id() : mOpaque.headers.id(); }
     GLuint transparentIndexBuffer() const { return !mRendered ? 0 : mTransparentLists ? mTransparent.indices.id() : mOpaque.indices.id(); }
@@ -198,7 +199,7 @@ private:
     uint32_t mDepth = 1;
     uint32_t mDepthMode = 0;       // TL_DEPTHB_OFF / _MINMAX / _BITMASK
     bool mTransparentLists = false;   // a second list set for the transparent pass this frame
-    bool mTransparentRange = false;   // ... culled by the transparent fragments' depth range
+    bool mTransparentRange = false;   // ... culled (importance with depth bounds off: ranked) by the transparent fragments' depth range
     bool mTransparentRangeAllowed = true;
     bool mTransparentCellsAllowed = true;
     double mLastSaturatedShare = 0;   // share of the tiles saturated in the last frame read back
@@ -217,7 +218,7 @@ private:
     size_t mCoarseTileBytes = 0;
     bool mUnbounded = false;
     bool mImportance = false;      // ordered mode only
-    bool mImportanceDepth = false; //   ranked by the tile depth ranges with depth bounds off (no transparency)
+    bool mImportanceDepth = false; //   ranked by the tile depth ranges with depth bounds off (transparent surfaces: their own set, by their range)
     bool mWarnedImportance = false;
     // GPU lists and scratch.
     ListSet mOpaque, mTransparent, mCoarse;

@@ -2449,13 +2449,11 @@ static std::atomic<double> gAppendRatio{0.0};   // the timing's steps / per-tile
 
 void setAppendInSteps(bool steps) { gAppendSteps.store(steps ? 1 : 0, std::memory_order_relaxed); }
 
-bool appendInSteps()
+// The timing itself, once per process (a function-local static: threads that ask at once wait
+// for the one that times, rather than timing side by side); the median steps / per-tile ratio.
+static double timedAppendRatio()
 {
-    int v = gAppendSteps.load(std::memory_order_relaxed);
-    if (v >= 0) return v == 1;
-    if (const char* e = std::getenv("TILELAB_CPU_APPEND"); e && (std::strcmp(e, "steps") == 0 || std::strcmp(e, "scalar") == 0)) {
-        v = std::strcmp(e, "steps") == 0 ? 1 : 0;
-    } else {
+    static const double ratio = [] {
         // A band like the landscape's horizon at 2000 lights (its measured rects: ~1,300 per band
         // of 4 rows x 120 tiles, widths mostly 2-5 tiles with a tail to 20, 1-4 rows; ~13k ids).
         constexpr uint32_t N = 120, ROWS = 4, RECTS = 1300, STRIDE = N + APPEND_STEP;
@@ -2484,19 +2482,33 @@ bool appendInSteps()
         };
         // Rounds of both, back to back in alternating order; the median of the rounds' ratios
         // (a clock ramping up, or another process, slows both kernels of a round alike).
-        std::vector<double> ratio;
+        std::vector<double> ratios;
         run(false), run(true);   // (warm-up)
         for (int round = 0; round < 21; ++round) {
             const bool stepsFirst = round & 1;
             const double a = run(stepsFirst), b = run(!stepsFirst);
-            ratio.push_back(stepsFirst ? a / b : b / a);   // steps / per tile
+            ratios.push_back(stepsFirst ? a / b : b / a);   // steps / per tile
         }
-        std::nth_element(ratio.begin(), ratio.begin() + 10, ratio.end());
-        gAppendRatio.store(ratio[10], std::memory_order_relaxed);
-        v = ratio[10] < 1.0 ? 1 : 0;
+        std::nth_element(ratios.begin(), ratios.begin() + 10, ratios.end());
+        return ratios[10];
+    }();
+    return ratio;
+}
+
+bool appendInSteps()
+{
+    int v = gAppendSteps.load(std::memory_order_relaxed);
+    if (v >= 0) return v == 1;
+    if (const char* e = std::getenv("TILELAB_CPU_APPEND"); e && (std::strcmp(e, "steps") == 0 || std::strcmp(e, "scalar") == 0)) {
+        v = std::strcmp(e, "steps") == 0 ? 1 : 0;
+    } else {
+        const double r = timedAppendRatio();
+        gAppendRatio.store(r, std::memory_order_relaxed);
+        v = r < 1.0 ? 1 : 0;
     }
-    gAppendSteps.store(v, std::memory_order_relaxed);
-    return v == 1;
+    int expected = -1;   // (a setAppendInSteps meanwhile wins)
+    gAppendSteps.compare_exchange_strong(expected, v, std::memory_order_relaxed);
+    return gAppendSteps.load(std::memory_order_relaxed) == 1;
 }
 
 double appendStepsRatio() { return appendInSteps(), gAppendRatio.load(std::memory_order_relaxed); }

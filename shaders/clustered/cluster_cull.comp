@@ -81,7 +81,7 @@ uint importanceIn(uint id, uvec2 tile, uint k) {
     if (k < (rec.z & 0xffu) || k > (rec.z >> 8u)) return NOT_CANDIDATE;
     vec4 L = lights[id].posRadius;
     bool visible;
-    precise vec4 rect;   // (precise: the same bits in every pass, see tileImportance)
+    precise vec4 rect;   // (precise: as tileImportance says)
     precise vec3 c;
     lightTileRect(L, visible, rect, c);
     precise float imp = tileImportance(rect, c, L.w, tl_lightPower(lights[id].colorIntensity), tile);

@@ -227,7 +227,10 @@ void main() {
             need = sSel[1];
             barrier();
         }
-        // Keep importance > T, and the first `need` ties at T in ascending id.
+        // Keep importance > T, and the first `need` ties at T in ascending id. (The first pass's
+        // writes to the same slots, by other invocations, are ordered before the rewrite's.)
+        memoryBarrierBuffer();
+        barrier();
         uint keptBase = 0u, eqBase = 0u;
         for (uint b = 0u; b < lightCount; b += N) {
             uint k = b + lid;

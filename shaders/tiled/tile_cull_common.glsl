@@ -113,9 +113,11 @@ ivec4 recordTileRect(uvec4 rec) {
 // refinement: coverage of the tile by the light's rect * r / max(|c|, near) * its power
 // (tl_lightPower).
 // precise: the selection computes a light's importance again in every pass over the tile
-// (count, four radix histograms, the rewrite); each call site must give the same bits, which
-// fused multiply-adds contracted differently per inlined site do not guarantee (on an H200 a
-// tile's passes disagreed and its list kept stale ids).
+// (count, four radix histograms, the rewrite) and the passes should agree bit for bit, which
+// multiply-adds fused differently per inlined call site do not guarantee (on an H200 a tile's
+// passes disagreed and its list kept stale ids). precise covers this function and the callers'
+// locals, not the bounds maths inside lightTileRect(); the selection itself is made safe against
+// any disagreement left (the list is what the rewrite wrote, capped at D).
 float tileImportance(vec4 rect, vec3 c, float r, float power, uvec2 tile) {
     precise vec4 t = tl_tilePixelRect(tile.x, tile.y, uFrame.viewport.z, vec2(uFrame.viewport.xy));
     precise float ox = max(0.0, min(rect.z, t.z) - max(rect.x, t.x)) / (t.z - t.x);

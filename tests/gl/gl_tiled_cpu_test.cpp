@@ -93,9 +93,9 @@ TEST(TiledCpu, DifferencesOnlyInTilesThatDropped) {
 }
 
 // cpu_layout texture3d: the texture holds, per tile, the count in layer 0 and exactly the
-// tile's list in layers 1..count (read back whole), and the layers above the longest list are
-// not uploaded (they keep an earlier frame's contents: a frame with more lights first, then one
-// with fewer -- the shader never reads past a count).
+// tile's list in layers 1..count (read back whole) -- also in a frame with fewer lights after one
+// with more, whose longer lists stay in the slots past the counts and in the layers above the
+// longest list, which are no longer zeroed or uploaded (the shader never reads past a count).
 TEST(TiledCpu, Texture3dHoldsTheListsExactly) {
     Settings s = base();
     s.renderer = "tiled-cpu";

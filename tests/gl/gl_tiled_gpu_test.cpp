@@ -239,6 +239,7 @@ TEST(TiledGpu, ImageMatchesForwardWhenNothingDrops) {
 TEST(TiledGpu, ImportanceMatchesCpu) {
     Settings s = test::tilerSettings("tiled-gpu");
     s.overflow = "importance";
+    s.transparency = false;   // (the opaque lists are compared; ranked by depth without the range programs too)
     s.lights = 300;
     test::TestLab room(s, true);
     const int sizes[] = {8, 16, 13};
