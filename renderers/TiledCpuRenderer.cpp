@@ -133,9 +133,7 @@ void TiledCpuRenderer::uploadTexture3d(FrameContext& ctx, bool headersToo) {
     // tile's layers 1..count, so the slots past a tile's count -- and the layers above the
     // longest list, left from earlier frames -- are never read and need neither zeroing nor
     // uploading (at 1024 Sponza lights, depth 512: ~1/4 of the volume).
-    uint32_t longest = 0;
-    for (size_t t = 0; t < layer; ++t) longest = std::max(longest, mLists.count[t]);
-    const int layers = int(std::min<uint32_t>(longest, uint32_t(depth))) + 1;
+    const int layers = int(std::min<uint32_t>(mLists.maxCount(), uint32_t(depth))) + 1;
     const size_t n = layer * size_t(layers);
     // Built layer-major in client memory (scattered writes), then one sequential copy into the
     // staging slot the texture upload reads as a pixel-unpack buffer.

@@ -2391,15 +2391,6 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
     (void)rowEnd, (void)offset, (void)count;
 }
 
-// Rows ya..yb-1 of a direct band by appends: the rows' per-tile counts from a difference array
-// per row over the band's rects, the row's lists laid out tile after tile from where the row
-// starts, then every rect appends its id to its tiles, rects in ascending id (so are the lists).
-// Scalar cursor updates: a cursor is loaded and stored whole, so store forwarding always works
-// (appendSpan's vector cursors overlap each other's stores). A rect's span in a row goes in
-// steps of APPEND_STEP tiles without a branch per tile: the tiles past its end in the last step
-// store to a sink and keep their cursors (the cursor rows have APPEND_STEP - 1 cells of slack).
-// Most spans fit one step, so the loop's exit is a branch the predictor gets right, where a loop
-// per tile mispredicted once per span (fill -35% on the landscape, 2-core AVX2 VM, session 13).
 // A direct band's appends: every rect (ascending id) appends its id to its tiles in rows lo..hi,
 // row y's cursors at cursors + (y - lo) * stride (each cursor loaded and stored whole, so store
 // forwarding always works, unlike appendSpan's overlapping vector cursors). Two kernels, the same
@@ -2513,6 +2504,10 @@ bool appendInSteps()
 
 double appendStepsRatio() { return appendInSteps(), gAppendRatio.load(std::memory_order_relaxed); }
 
+// Rows ya..yb-1 of a direct band by appends: the rows' per-tile counts from a difference array
+// per row over the band's rects, the row's lists laid out tile after tile from where the row
+// starts, then every rect appends its id to its tiles (appendRects), rects in ascending id (so
+// are the lists).
 void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t yb, Scratch& s, const FrameCtx& f,
                                            TileLists& out)
 {

@@ -115,15 +115,13 @@ TEST(TiledCpu, Texture3dHoldsTheListsExactly) {
         glPixelStorei(GL_PACK_ALIGNMENT, 1);   // (rows of 13 tiles: 26 bytes)
         glGetTextureImage(r->listTexture(), 0, GL_RED_INTEGER, GL_UNSIGNED_SHORT, GLsizei(tex.size() * 2), tex.data());
         ASSERT_EQ(glGetError(), GLenum(GL_NO_ERROR));
-        uint32_t longest = 0;
         for (uint32_t t0 = 0; t0 < tx * ty; ++t0) {
             const auto list = l.list(t0);
-            longest = std::max<uint32_t>(longest, uint32_t(list.size()));
             ASSERT_EQ(tex[t0], list.size()) << lights << " lights, tile " << t0;
             for (size_t i = 0; i < list.size(); ++i)
                 ASSERT_EQ(tex[(i + 1) * tx * ty + t0], list[i]) << lights << " lights, tile " << t0 << " slot " << i;
         }
-        EXPECT_GE(longest, 2u) << "the test needs lists";
+        EXPECT_GE(l.maxCount(), 2u) << "the test needs lists";
     }
 }
 
