@@ -841,6 +841,62 @@ sweepTilesAvx512(uint32_t x0, uint32_t x1, int32_t y, const uint32_t* id, const 
     return open;
 }
 
+// sweepTilesAvx512<false, true> for a direct band's segment of at most 32 tiles from `base`: each
+// light's tiles in the segment as a bit mask (bit x - base), so a step tests 16 lights against a
+// tile with one load and one test instead of two loads and two compares. Lights [0, m), padded
+// to whole steps with empty masks.
+__attribute__((target("avx512f,popcnt"))) inline void
+sweepTilesMaskedAvx512(uint32_t x0, uint32_t x1, uint32_t base, const uint32_t* id, const uint32_t* mask, uint32_t m,
+                       uint32_t* offset, uint32_t* count, uint32_t* idx, uint32_t& pos, uint32_t end)
+{
+#define TL_PUT(at, p, w)                                                                                       \
+    do {                                                                                                       \
+        if ((at) + ROW_SWEEP_LANES <= end) _mm512_storeu_si512(idx + (at), (w));                               \
+        else _mm512_mask_storeu_epi32(idx + (at), __mmask16((1u << (p)) - 1u), (w));                           \
+    } while (0)
+    if (m == 0) {   // (no padded step to test)
+        for (uint32_t x = x0; x < x1; ++x) offset[x] = pos, count[x] = 0;
+        return;
+    }
+    if (m <= 2 * ROW_SWEEP_LANES) {   // (at most two steps: the lights stay in registers)
+        const __m512i mk0 = _mm512_loadu_si512(mask), id0 = _mm512_loadu_si512(id);
+        const bool two = m > ROW_SWEEP_LANES;
+        const __m512i mk1 = two ? _mm512_loadu_si512(mask + ROW_SWEEP_LANES) : _mm512_setzero_si512(),
+                      id1 = two ? _mm512_loadu_si512(id + ROW_SWEEP_LANES) : id0;
+        for (uint32_t x = x0; x < x1; ++x) {
+            const __m512i bit = _mm512_set1_epi32(int32_t(1u << (x - base)));
+            offset[x] = pos;
+            const __mmask16 in0 = _mm512_test_epi32_mask(mk0, bit);
+            const uint32_t p0 = uint32_t(__builtin_popcount(in0));
+            TL_PUT(pos, p0, _mm512_maskz_compress_epi32(in0, id0));
+            uint32_t k = p0;
+            if (two) {
+                const __mmask16 in1 = _mm512_test_epi32_mask(mk1, bit);
+                const uint32_t p1 = uint32_t(__builtin_popcount(in1));
+                TL_PUT(pos + k, p1, _mm512_maskz_compress_epi32(in1, id1));
+                k += p1;
+            }
+            count[x] = k;
+            pos += k;
+        }
+        return;
+    }
+    for (uint32_t x = x0; x < x1; ++x) {
+        const __m512i bit = _mm512_set1_epi32(int32_t(1u << (x - base)));
+        offset[x] = pos;
+        uint32_t k = 0;
+        for (uint32_t c = 0; c < m; c += ROW_SWEEP_LANES) {
+            const __mmask16 in = _mm512_test_epi32_mask(_mm512_loadu_si512(mask + c), bit);
+            const uint32_t p = uint32_t(__builtin_popcount(in));
+            TL_PUT(pos + k, p, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(id + c)));
+            k += p;
+        }
+        count[x] = k;
+        pos += k;
+    }
+#undef TL_PUT
+}
+
 // Tiles 0..n-1 of row y from the sweep input's m lights (RowTest: a band's, else one row's), by
 // `plan`.
 template <bool RowTest>
@@ -1128,6 +1184,58 @@ __attribute__((target("avx512f,popcnt"))) void sweepBandDirectAvx512(Scratch& s,
     int32_t *sx0 = s.segX0.data(), *sx1 = s.segX1.data(), *sy0 = s.segY0.data(), *sy1 = s.segY1.data();
     uint32_t* rid = s.dirId.data();
     int32_t *rx0 = s.dirX0.data(), *rx1 = s.dirX1.data();
+    // Segments of at most 32 tiles: each gathered rect's tiles in the segment as a bit mask
+    // (bits lo - seg .. hi - seg, clipped), which the rows gather and the tiles test
+    // (sweepTilesMaskedAvx512) in place of its x range.
+    if (segment < n && segment <= 32) {
+        uint32_t* smk = reinterpret_cast<uint32_t*>(sx0);
+        uint32_t* rmk = reinterpret_cast<uint32_t*>(rx0);
+        const __m512i ones = _mm512_set1_epi32(-1), zero = _mm512_setzero_si512(), k31 = _mm512_set1_epi32(31);
+        const __mmask16 all = 0xffff;
+        const __m512i top = _mm512_set1_epi32(int32_t(r0 + yb - 1)), bottom = _mm512_set1_epi32(int32_t(r0 + ya));
+        for (uint32_t seg = 0; seg < n; seg += segment) {
+            const uint32_t end = std::min(n, seg + segment);
+            const __m512i lo = _mm512_set1_epi32(int32_t(seg)), hi = _mm512_set1_epi32(int32_t(end - 1));
+            const __m512i last = _mm512_set1_epi32(int32_t(end - 1 - seg));
+            uint32_t ms = 0;
+            for (uint32_t c = 0; c < m; c += ROW_SWEEP_LANES) {
+                const __m512i a = _mm512_loadu_si512(x0 + c), b = _mm512_loadu_si512(x1 + c);
+                __mmask16 in = _mm512_cmple_epi32_mask(a, hi) & _mm512_cmpge_epi32_mask(b, lo);
+                if (piece)
+                    in &= _mm512_cmple_epi32_mask(_mm512_loadu_si512(y0 + c), top) &
+                          _mm512_cmpge_epi32_mask(_mm512_loadu_si512(y1 + c), bottom);
+                // (lanes not `in` compute garbage, compressed out; the maskz forms with every lane
+                // set: GCC 12 warns of its own undefined source operand in the unmasked ones)
+                const __m512i from = _mm512_maskz_max_epi32(all, _mm512_sub_epi32(a, lo), zero);
+                const __m512i to = _mm512_maskz_min_epi32(all, _mm512_sub_epi32(b, lo), last);
+                const __m512i mk = _mm512_and_si512(_mm512_maskz_sllv_epi32(all, ones, from),
+                                                    _mm512_maskz_srlv_epi32(all, ones, _mm512_sub_epi32(k31, to)));
+                _mm512_storeu_si512(sid + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(ids + c)));
+                _mm512_storeu_si512(smk + ms, _mm512_maskz_compress_epi32(in, mk));
+                _mm512_storeu_si512(sy0 + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(y0 + c)));
+                _mm512_storeu_si512(sy1 + ms, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(y1 + c)));
+                ms += uint32_t(__builtin_popcount(in));
+            }
+            for (uint32_t e = ms; e % ROW_SWEEP_LANES; ++e) sid[e] = 0, smk[e] = 0, sy0[e] = INT32_MAX, sy1[e] = -1;
+            for (uint32_t y = ya; y < yb; ++y) {
+                const __m512i vy = _mm512_set1_epi32(int32_t(r0 + y));
+                uint32_t mr = 0;
+                for (uint32_t c = 0; c < ms; c += ROW_SWEEP_LANES) {
+                    const __mmask16 in = _mm512_cmple_epi32_mask(_mm512_loadu_si512(sy0 + c), vy) &
+                                         _mm512_cmpge_epi32_mask(_mm512_loadu_si512(sy1 + c), vy);
+                    _mm512_storeu_si512(rid + mr, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(sid + c)));
+                    _mm512_storeu_si512(rmk + mr, _mm512_maskz_compress_epi32(in, _mm512_loadu_si512(smk + c)));
+                    mr += uint32_t(__builtin_popcount(in));
+                }
+                for (uint32_t e = mr; e % ROW_SWEEP_LANES; ++e) rid[e] = 0, rmk[e] = 0;
+                uint32_t pos = rowPos[y];
+                sweepTilesMaskedAvx512(seg, end, seg, rid, rmk, mr, offset + size_t(y) * n, count + size_t(y) * n, idx,
+                                       pos, rowEnd[y]);
+                rowPos[y] = pos;
+            }
+        }
+        return;
+    }
     for (uint32_t seg = 0; seg < n; seg += segment) {
         const uint32_t end = std::min(n, seg + segment);
         uint32_t ms = m;
@@ -2397,9 +2505,10 @@ void CpuBinner::Impl::fillBandDirect(uint32_t band, uint32_t ya, uint32_t yb, Sc
 // lists: Steps = a span in branch-free steps of APPEND_STEP tiles (tiles past its end store to a
 // sink and keep their cursors; cursor rows have APPEND_STEP - 1 cells of slack), so the loop's exit
 // is a branch the predictor gets right where a loop per tile mispredicts once per span (fill -35 %
-// on the landscape, session 13's AVX2 VM); Steps = false: that loop per tile, which was 1.35x
-// faster on the AVX-512 VMs of sessions 11-12 and 18 (the sink lanes' written-back cursors there
-// delay the next rect's loads of them). appendInSteps() picks one per process by timing both.
+// on the landscape, session 13's AVX2 VM); Steps = false: that loop per tile, faster on the
+// AVX-512 VMs of sessions 11-12 and 18-19 (the sink lanes' written-back cursors there delay the
+// next rect's loads of them): 1.35x while both kernels spilled values of their loops, 1.15x since
+// (session 19). appendInSteps() picks one per process by timing both.
 template <bool Steps>
 inline void appendRects(const TileRect* r, const TileRect* rEnd, int lo, int hi, uint32_t* __restrict cursors,
                         uint32_t stride, uint32_t* __restrict idx)
