@@ -1496,6 +1496,21 @@ __attribute__((target("avx2"))) inline int32_t hsum8(VI8 v)
     return v[0];
 }
 
+// exclusiveScanAvx512 on AVX2: out[t] = start + the sum of in[0..t) for t < count, 8 per step.
+__attribute__((target("avx2"))) void exclusiveScanAvx2(const uint32_t* in, uint32_t* out, size_t count, uint32_t start)
+{
+    const VI8 lastLane = {7, 7, 7, 7, 7, 7, 7, 7};
+    VI8 carry = VI8{} + int32_t(start);
+    size_t t = 0;
+    for (; t + 8 <= count; t += 8) {
+        const VI8 v = *reinterpret_cast<const VI8u*>(in + t);
+        const VI8 inc = scan8(v) + carry;
+        *reinterpret_cast<VI8u*>(out + t) = inc - v;
+        carry = __builtin_shuffle(inc, lastLane);
+    }
+    for (uint32_t pos = uint32_t(carry[0]); t < count; ++t) out[t] = pos, pos += in[t];
+}
+
 __attribute__((target("avx2"))) void countScreenAvx2(int32_t* d, uint32_t stride, uint32_t n, uint32_t rows,
                                                      uint32_t depth, uint32_t* cand, RowStats* stats)
 {
@@ -2653,8 +2668,9 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
         uint32_t* cur = s.cur.data();
         std::copy_n(cand, nt, count);
 #if defined(TL_ROW_SWEEP_AVX512)
-        if (rowSweepEnabled()) {   // (16 tiles per step)
-            exclusiveScanAvx512(cand, offset, nt, pos);
+        if (rowSweepEnabled() || avx2Enabled()) {   // (16 / 8 tiles per step)
+            if (rowSweepEnabled()) exclusiveScanAvx512(cand, offset, nt, pos);
+            else exclusiveScanAvx2(cand, offset, nt, pos);
             for (uint32_t yy = 0; yy < nr; ++yy) std::copy_n(offset + size_t(yy) * n, n, cur + size_t(yy) * stride);
             append(cur);
             return;
