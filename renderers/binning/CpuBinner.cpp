@@ -1676,7 +1676,12 @@ struct CpuBinner::Impl {
 };
 
 // ---- 4 Thesis variant -------------------------------------------------------------------
-void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
+// (A function of its own, starting on a 64-byte line: inlined into bin(), where its loops landed
+// depended on all the code before it, its time moved by up to 1.3x between builds of the same
+// source (courtyard 2000: 850 against 1,100 us on session 19's AVX-512 VM; its inner loop spanning
+// two or three 64-byte lines); so pinned, it measures the same in every build that leaves it
+// unchanged, and at the faster of those times. Aligning its loops to 64 bytes too read slower.)
+__attribute__((noinline, aligned(64))) void CpuBinner::Impl::binThesis(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
     const TileGrid& g = f.grid;
     const uint32_t tiles = g.tileCount(), depth = f.depth;
