@@ -1563,7 +1563,7 @@ struct CpuBinner::Impl {
     std::vector<TileRect> bandRects;         // the rects touching each band, band after band, ascending id
     std::vector<uint32_t> bandOrder;         // the order bands are handed out in (dearest first)
     std::vector<uint8_t> bandDirect;         // per band: no tile can saturate (countBand; its rows'
-                                             // rowStats are then only used for .kept);
+                                             // rowLights are then not used, rowStats only for .kept);
                                              // 2: shown by counting every tile (lineCand holds them)
     std::vector<uint64_t> bandWidths;        // direct bands: the sum of their rects' widths in tiles
     // The fill pass's work: whole bands, or a heavy direct band's rows in a few pieces (its lists
@@ -1583,14 +1583,14 @@ struct CpuBinner::Impl {
     // Compact Drop lists, per "line" (a band of the plain-rects path, a row of the row path):
     std::vector<uint32_t> lineCand;          // per tile: candidates (stored + dropped), countBand / countScreen
     std::vector<uint64_t> lineKept, lineOffset;  // per line: ids it stores; where they start
-    std::vector<uint32_t> rowLights;         // plain rects: per tile row of a band that saturates, the
-                                             // lights covering it (bandRowLights, by fillBand)
+    std::vector<uint32_t> rowLights;         // plain rects: per tile row, the lights covering it (countBand)
     std::vector<RowStats> rowStats;          // per tile row (countBand, countScreen)
     // binFastRects (one thread, or several with many rects): the whole screen's 2D difference
-    // grid ((rows + 1) x screenStride, four updates per rect), written by the copy phase, read by
-    // countScreen (one copy per thread, and of bandWidths: screenCopies; a copy is zeroed by its
-    // thread when it first copies a chunk of the frame, screenUsed)
-    std::vector<int32_t> screenDiff;
+    // grid ((rows + 1) x screenStride, four updates per rect) and the rects per row (four
+    // interleaved difference arrays of rows + 1), written by the copy phase, read by countScreen
+    // (one copy of each per thread, and of bandWidths: screenCopies; a copy is zeroed by its thread
+    // when it first copies a chunk of the frame, screenUsed)
+    std::vector<int32_t> screenDiff, screenRowDiff;
     std::vector<uint8_t> screenUsed;
     Phases phases;                           // both fast paths
     std::vector<Scratch> scratch;            // one per thread
@@ -1662,11 +1662,10 @@ struct CpuBinner::Impl {
     void countBand(uint32_t band, Scratch& s, const FrameCtx& f);
     uint32_t screenStride = 0;   // screenDiff's row stride: tilesX + 1 rounded up to 16
     size_t screenCells = 0;      // one copy of screenDiff: (tilesY + 1) * screenStride
-    uint32_t screenCopies = 1;   // copies of screenDiff / bandWidths (the threads')
+    uint32_t screenCopies = 1;   // copies of screenDiff / screenRowDiff / bandWidths (the threads')
     template <bool Count> void copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx& f);
     void countScreen(const FrameCtx& f);
     void fillBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
-    void bandRowLights(uint32_t band, uint32_t r0, uint32_t r1);
     void sweepBand(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandSaturated(uint32_t band, Scratch& s, const FrameCtx& f, TileLists& out);
     void fillBandDirect(uint32_t band, uint32_t y0, uint32_t y1, Scratch& s, const FrameCtx& f, TileLists& out);
@@ -2225,6 +2224,10 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
     growTo(s.bandDiff, size_t(nr + 1) * stride);
     int32_t* diff = s.bandDiff.data();
     std::fill(diff, diff + size_t(nr + 1) * stride, 0);
+    // Lights per row of the band, in four interleaved copies as above: every rect updates one of
+    // a handful of rows, and one copy would chain the updates through memory (the grid's cells
+    // differ from rect to rect; a second copy of it measured slower).
+    int32_t rowDiff[4][BAND_ROWS + 1] = {};
     uint64_t widths = 0;
     for (uint32_t e = e0; e < e1; ++e) {
         const TileRect& l = bandRects[e];
@@ -2234,8 +2237,12 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
         diff[y0 * stride + x1 + 1] -= 1;
         diff[(y1 + 1) * stride + x0] -= 1;
         diff[(y1 + 1) * stride + x1 + 1] += 1;
+        ++rowDiff[e & 3][y0];
+        --rowDiff[e & 3][y1 + 1];
         widths += x1 - x0 + 1;
     }
+    for (uint32_t y = 0, run = 0; y < nr; ++y)
+        rowLights[r0 + y] = run += uint32_t(rowDiff[0][y] + rowDiff[1][y] + rowDiff[2][y] + rowDiff[3][y]);
     // Prefix sums along each row (the serial part: one add per tile), then down the band
     // (vectorizable, with the per-row statistics).
     uint64_t kept = 0;
@@ -2269,21 +2276,24 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
 
 // binFastRects, the copy phase of chunk c (rects e0..e1-1): each rect copied into the band lists
 // of the bands it spans (chunk order + ascending slots = ascending id). Count (one thread,
-// countScreen next): also its four corners added to the whole screen's difference grid and its
-// width to each band's.
+// countScreen next): also its four corners added to the whole screen's difference grid, its rows
+// to the per-row one and its width to each band's.
 template <bool Count>
 void CpuBinner::Impl::copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx& f)
 {
-    const uint32_t bands = bandCount, stride = screenStride;
+    const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
     uint32_t* cur = chunkCursors(s, c, bands);
     // (counting: into this thread's copy of the grids, summed by countScreen)
     int32_t* __restrict d = nullptr;
+    int32_t* __restrict rd = nullptr;
     uint64_t* __restrict widths = nullptr;
     if constexpr (Count) {
         d = screenDiff.data() + size_t(tid) * screenCells;
+        rd = screenRowDiff.data() + size_t(tid) * 4 * rstride;
         widths = bandWidths.data() + size_t(tid) * bands;
         if (!screenUsed[size_t(tid)]) {
             std::fill(d, d + screenCells, 0);
+            std::fill(rd, rd + 4 * size_t(rstride), 0);
             std::fill(widths, widths + bands, 0);
             screenUsed[size_t(tid)] = 1;
         }
@@ -2298,6 +2308,9 @@ void CpuBinner::Impl::copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx&
             d[size_t(y0) * stride + x1] -= 1;
             d[size_t(y1) * stride + x0] -= 1;
             d[size_t(y1) * stride + x1] += 1;
+            int32_t* q = rd + (e & 3) * rstride;   // (four copies: consecutive rects mostly share rows)
+            ++q[y0];
+            --q[y1];
         }
         for (uint32_t b = y0 >> BAND_SHIFT, b1 = uint32_t(r.ty1) >> BAND_SHIFT; b <= b1; ++b) {
             dst[cur[b]++] = r;
@@ -2309,23 +2322,27 @@ void CpuBinner::Impl::copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx&
 // binFastRects on one thread, the count phase: every tile's candidates (lineCand) from the
 // whole-screen difference grid -- down the columns, then a prefix sum along each row, 16 tiles per
 // AVX-512 step (in-register scan, the carry broadcast from the last lane) -- and what countBand gives
-// per row and band: rowStats, lineKept, bandDirect (2 where no tile saturates; the
+// per row and band: rowLights, rowStats, lineKept, bandDirect (2 where no tile saturates; the
 // direct bands' widths were summed by copyChunk). Padding lanes (x >= tilesX) hold 0: every
 // row of the grid sums to 0.
 void CpuBinner::Impl::countScreen(const FrameCtx& f)
 {
-    const uint32_t rows = f.grid.tilesY;
+    const uint32_t rows = f.grid.tilesY, rstride = rows + 1;
     // The copies of the threads that copied chunks, summed into the first (thread 0's, zeroed here
     // if thread 0 copied none).
     int32_t* __restrict d = screenDiff.data();
+    int32_t* __restrict rd = screenRowDiff.data();
     if (!screenUsed[0]) {
         std::fill(d, d + screenCells, 0);
+        std::fill(rd, rd + 4 * size_t(rstride), 0);
         std::fill(bandWidths.begin(), bandWidths.begin() + bandCount, 0);
     }
     for (uint32_t k = 1; k < screenCopies; ++k) {
         if (!screenUsed[k]) continue;
         const int32_t* __restrict dk = d + k * screenCells;
         for (size_t i = 0; i < screenCells; ++i) d[i] += dk[i];
+        const int32_t* __restrict rdk = rd + size_t(k) * 4 * rstride;
+        for (size_t i = 0; i < 4 * size_t(rstride); ++i) rd[i] += rdk[i];
         for (uint32_t b = 0; b < bandCount; ++b) bandWidths[b] += bandWidths[size_t(k) * bandCount + b];
     }
 #if defined(TL_ROW_SWEEP_AVX512)
@@ -2336,11 +2353,13 @@ void CpuBinner::Impl::countScreen(const FrameCtx& f)
         countScreenAvx2(screenDiff.data(), screenStride, f.grid.tilesX, f.grid.tilesY, f.depth, lineCand.data(),
                         rowStats.data());
 #endif
+    uint32_t lights = 0;
     for (uint32_t b = 0; b < bandCount; ++b) {
         const uint32_t r0 = b * bandRows, r1 = std::min(rows, r0 + bandRows);
         uint64_t kept = 0;
         bool saturates = false;
         for (uint32_t r = r0; r < r1; ++r) {
+            rowLights[r] = lights += uint32_t(rd[r] + rd[rstride + r] + rd[2 * rstride + r] + rd[3 * rstride + r]);
             kept += rowStats[r].kept;
             saturates |= rowStats[r].saturates;
         }
@@ -2388,29 +2407,10 @@ void CpuBinner::Impl::fillBand(uint32_t band, Scratch& s, const FrameCtx& f, Til
         return;
     }
     compactHeaders(band, size_t(r0) * n, nr * n, depth, out);
-    bandRowLights(band, r0, r1);
     bool saturates = false;
     for (uint32_t y = r0; y < r1; ++y) saturates |= rowStats[y].saturates;
     if (!saturates) sweepBand(band, s, f, out);
     else fillBandSaturated(band, s, f, out);
-}
-
-// The lights covering each row of a band (its rects' rows on a difference array, in four
-// interleaved copies: consecutive rects mostly share rows, and one copy would chain every update
-// through memory). Only the bands that are not direct need them (planRowSweep's rows), so they are
-// counted here, once per such band, and not for every rect in the copy / count phases.
-void CpuBinner::Impl::bandRowLights(uint32_t band, uint32_t r0, uint32_t r1)
-{
-    const uint32_t nr = r1 - r0;
-    const int br0 = int(r0), br1 = int(r1) - 1;
-    int32_t rowDiff[4][BAND_ROWS + 1] = {};
-    for (uint32_t e = bandStart[band], e1 = bandStart[band + 1]; e < e1; ++e) {
-        const TileRect& l = bandRects[e];
-        ++rowDiff[e & 3][std::max(int(l.ty0), br0) - br0];
-        --rowDiff[e & 3][std::min(int(l.ty1), br1) - br0 + 1];
-    }
-    for (uint32_t y = 0, run = 0; y < nr; ++y)
-        rowLights[r0 + y] = run += uint32_t(rowDiff[0][y] + rowDiff[1][y] + rowDiff[2][y] + rowDiff[3][y]);
 }
 
 // No tile of the band saturates: per row, the row's lights in ascending id are appended to its
@@ -2864,6 +2864,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
         screenCells = cells;
         growTo(screenDiff, screenCells * screenCopies);
         growTo(lineCand, size_t(rows) * n + 16);   // (countScreen's last 16-tile store of a row overruns it)
+        growTo(screenRowDiff, size_t(4) * (rows + 1) * screenCopies);
         growTo(screenUsed, screenCopies);
         std::fill(screenUsed.begin(), screenUsed.begin() + screenCopies, uint8_t(0));
     }
