@@ -1431,18 +1431,24 @@ __attribute__((target("avx512f"))) inline int32_t hsum16(VI16 v)
     return v[0];
 }
 
-// out[t] = start + the sum of in[0..t) for t < count.
-__attribute__((target("avx512f"))) void exclusiveScanAvx512(const uint32_t* in, uint32_t* out, size_t count, uint32_t start)
+// A direct band's rows (`rows` of n tiles, their candidate counts cand, row after row): count =
+// cand, offset = the exclusive prefix sum from start, and the same offsets into cur, whose rows
+// are `stride` apart -- one pass, where a copy, the scan and a copy per row took three.
+__attribute__((target("avx512f"))) void rowOffsetsAvx512(const uint32_t* cand, uint32_t n, uint32_t rows, uint32_t start,
+                                                         uint32_t* offset, uint32_t* count, uint32_t* cur, uint32_t stride)
 {
     const VI16 lastLane = {15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15};
     VI16 carry = VI16{} + int32_t(start);
-    for (size_t t = 0; t < count; t += 16) {
-        const __mmask16 m = count - t >= 16 ? __mmask16(0xffff) : __mmask16((1u << (count - t)) - 1u);
-        const VI16 v = (VI16)_mm512_maskz_loadu_epi32(m, in + t);
-        const VI16 inc = scan16(v) + carry;
-        _mm512_mask_storeu_epi32(out + t, m, (__m512i)(inc - v));
-        carry = __builtin_shuffle(inc, lastLane);
-    }
+    for (uint32_t y = 0; y < rows; ++y, cand += n, offset += n, count += n, cur += stride)
+        for (uint32_t x = 0; x < n; x += 16) {
+            const __mmask16 m = n - x >= 16 ? __mmask16(0xffff) : __mmask16((1u << (n - x)) - 1u);
+            const VI16 v = (VI16)_mm512_maskz_loadu_epi32(m, cand + x);
+            const VI16 inc = scan16(v) + carry;
+            _mm512_mask_storeu_epi32(count + x, m, (__m512i)v);
+            _mm512_mask_storeu_epi32(offset + x, m, (__m512i)(inc - v));
+            _mm512_mask_storeu_epi32(cur + x, m, (__m512i)(inc - v));
+            carry = __builtin_shuffle(inc, lastLane);
+        }
 }
 
 __attribute__((target("avx512f"))) void countScreenAvx512(int32_t* d, uint32_t stride, uint32_t n, uint32_t rows,
@@ -1496,19 +1502,26 @@ __attribute__((target("avx2"))) inline int32_t hsum8(VI8 v)
     return v[0];
 }
 
-// exclusiveScanAvx512 on AVX2: out[t] = start + the sum of in[0..t) for t < count, 8 per step.
-__attribute__((target("avx2"))) void exclusiveScanAvx2(const uint32_t* in, uint32_t* out, size_t count, uint32_t start)
+// rowOffsetsAvx512 on AVX2, 8 tiles per step (the row's last tiles one by one).
+__attribute__((target("avx2"))) void rowOffsetsAvx2(const uint32_t* cand, uint32_t n, uint32_t rows, uint32_t start,
+                                                    uint32_t* offset, uint32_t* count, uint32_t* cur, uint32_t stride)
 {
     const VI8 lastLane = {7, 7, 7, 7, 7, 7, 7, 7};
     VI8 carry = VI8{} + int32_t(start);
-    size_t t = 0;
-    for (; t + 8 <= count; t += 8) {
-        const VI8 v = *reinterpret_cast<const VI8u*>(in + t);
-        const VI8 inc = scan8(v) + carry;
-        *reinterpret_cast<VI8u*>(out + t) = inc - v;
-        carry = __builtin_shuffle(inc, lastLane);
+    for (uint32_t y = 0; y < rows; ++y, cand += n, offset += n, count += n, cur += stride) {
+        uint32_t x = 0;
+        for (; x + 8 <= n; x += 8) {
+            const VI8 v = *reinterpret_cast<const VI8u*>(cand + x);
+            const VI8 inc = scan8(v) + carry;
+            *reinterpret_cast<VI8u*>(count + x) = v;
+            *reinterpret_cast<VI8u*>(offset + x) = inc - v;
+            *reinterpret_cast<VI8u*>(cur + x) = inc - v;
+            carry = __builtin_shuffle(inc, lastLane);
+        }
+        uint32_t pos = uint32_t(carry[0]);
+        for (; x < n; ++x) count[x] = cand[x], offset[x] = cur[x] = pos, pos += cand[x];
+        carry = VI8{} + int32_t(pos);
     }
-    for (uint32_t pos = uint32_t(carry[0]); t < count; ++t) out[t] = pos, pos += in[t];
 }
 
 __attribute__((target("avx2"))) void countScreenAvx2(int32_t* d, uint32_t stride, uint32_t n, uint32_t rows,
@@ -2668,19 +2681,17 @@ void CpuBinner::Impl::fillBandDirectAppend(uint32_t band, uint32_t ya, uint32_t 
         // countBand counted every tile (lineCand): offsets from those counts; the cursors a
         // copy of them, with the slack.
         const uint32_t* cand = lineCand.data() + size_t(r0 + ya) * n;
-        const size_t nt = size_t(nr) * n;
         growTo(s.cur, size_t(nr) * stride);
         uint32_t* cur = s.cur.data();
-        std::copy_n(cand, nt, count);
 #if defined(TL_ROW_SWEEP_AVX512)
         if (rowSweepEnabled() || avx2Enabled()) {   // (16 / 8 tiles per step)
-            if (rowSweepEnabled()) exclusiveScanAvx512(cand, offset, nt, pos);
-            else exclusiveScanAvx2(cand, offset, nt, pos);
-            for (uint32_t yy = 0; yy < nr; ++yy) std::copy_n(offset + size_t(yy) * n, n, cur + size_t(yy) * stride);
+            if (rowSweepEnabled()) rowOffsetsAvx512(cand, n, nr, pos, offset, count, cur, stride);
+            else rowOffsetsAvx2(cand, n, nr, pos, offset, count, cur, stride);
             append(cur);
             return;
         }
 #endif
+        std::copy_n(cand, size_t(nr) * n, count);
         for (uint32_t yy = 0; yy < nr; ++yy)
             for (uint32_t x = 0; x < n; ++x) {
                 const size_t t = size_t(yy) * n + x;
