@@ -6,7 +6,7 @@ add_library(tilelab_binning STATIC
   CpuBinner.cpp
   ClusterBinner.cpp
   SphereSoa.h
-  ThreadChoice.h
+  ModeChoice.h
 )
 target_include_directories(tilelab_binning PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}

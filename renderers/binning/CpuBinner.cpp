@@ -22,7 +22,7 @@
 #endif
 
 #include "SphereSoa.h"
-#include "ThreadChoice.h"
+#include "ModeChoice.h"
 #include "light_bounds.h"
 
 namespace tl::binning {
@@ -36,8 +36,10 @@ constexpr size_t PARALLEL_MIN_LIGHTS = 256;
 // of this many lights or more.
 constexpr size_t CHUNK_LIGHTS = 1024;
 constexpr uint32_t CHUNKS_PER_THREAD = 4;
-// Fast Drop on plain rects: tile rows per band (a band's hot list lines stay in L1/L2).
-constexpr uint32_t BAND_SHIFT = 2, BAND_ROWS = 1u << BAND_SHIFT;
+// Fast Drop: tile rows per band, 4 or 8 (a band's hot list lines stay in L1/L2;
+// which is faster depends on the frame: ModeChoice.h, bandRowsSetting()).
+constexpr uint32_t BAND_ROWS = 8;   // the most
+constexpr uint32_t MODE_ALL_THREADS = 1, MODE_TALL_BANDS = 2;   // ModeChoice's mode bits
 constexpr int SPIN_ITERATIONS = 1024;  // ~50 us of pause before sleeping on the futex
 
 inline void cpuRelax()
@@ -1614,9 +1616,12 @@ struct CpuBinner::Impl {
     std::vector<Candidate> cand;
     std::vector<float> lineK, lineQ, lineInvQ, lineBMin;   // refine: per row boundary, see FrameCtx
 
-    ThreadChoice threadChoice;   // threads == 0: one thread or all, per frame (ThreadChoice.h)
-    bool choiceMade = false;     // startFast asked threadChoice: bin() records the time
+    // Per frame, one thread or all (threads == 0) and, Drop, bands of 4 or 8 rows:
+    // ModeChoice.h, one for each fast path (their times differ).
+    ModeChoice rowsChoice, rectsChoice;
+    ModeChoice* choiceMade = nullptr;   // the one startFast asked: bin() records the time there
     int lastThreads = 1;         // threads the last fast bin() ran on
+    uint32_t bandShift = 2;      // Drop: log2 of the tile rows per band, this frame
 
     int resolvedThreads() const
     {
@@ -1658,7 +1663,7 @@ struct CpuBinner::Impl {
         uint32_t chunks;
         size_t begin(uint32_t c) const { return count * c / chunks; }
     };
-    FastSplit startFast(size_t count);
+    FastSplit startFast(size_t count, bool rects);
     // Both fast paths, between the per-chunk counts and the copy (a counting sort by line --
     // band or row -- keyed by chunk): each line's start in the shared list (lineStart[lines] =
     // the total) and each chunk's write cursor per line (rowCursor), from rowCount.
@@ -2153,14 +2158,14 @@ void CpuBinner::Impl::rectsChunk(std::span<const glm::vec4> lights, size_t i0, s
     // last on a difference array (two updates per light, no loop over its bands), in four
     // interleaved copies (consecutive lights mostly hit the same bands, and one array would
     // chain every update through memory), then one prefix sum.
-    const uint32_t bands = bandCount, stride = bands + 1;
+    const uint32_t bands = bandCount, stride = bands + 1, shift = bandShift;
     std::vector<uint32_t>& hist = s.bandHist;
     growTo(hist, size_t(4) * stride);
     std::fill(hist.begin(), hist.begin() + 4 * stride, 0u);
     for (size_t e = 0; e < nOut; ++e) {
         uint32_t* h = hist.data() + (e & 3) * stride;
-        ++h[uint32_t(out[e].ty0) >> BAND_SHIFT];
-        --h[(uint32_t(out[e].ty1) >> BAND_SHIFT) + 1];
+        ++h[uint32_t(out[e].ty0) >> shift];
+        --h[(uint32_t(out[e].ty1) >> shift) + 1];
     }
     uint32_t run = 0;
     for (uint32_t b = 0; b < bands; ++b)
@@ -2294,7 +2299,7 @@ void CpuBinner::Impl::countBand(uint32_t band, Scratch& s, const FrameCtx& f)
 template <bool Count>
 void CpuBinner::Impl::copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx& f)
 {
-    const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1;
+    const uint32_t bands = bandCount, stride = screenStride, rstride = f.grid.tilesY + 1, shift = bandShift;
     uint32_t* cur = chunkCursors(s, c, bands);
     // (counting: into this thread's copy of the grids, summed by countScreen)
     int32_t* __restrict d = nullptr;
@@ -2325,7 +2330,7 @@ void CpuBinner::Impl::copyChunk(uint32_t c, int tid, Scratch& s, const FrameCtx&
             ++q[y0];
             --q[y1];
         }
-        for (uint32_t b = y0 >> BAND_SHIFT, b1 = uint32_t(r.ty1) >> BAND_SHIFT; b <= b1; ++b) {
+        for (uint32_t b = y0 >> shift, b1 = uint32_t(r.ty1) >> shift; b <= b1; ++b) {
             dst[cur[b]++] = r;
             if constexpr (Count) widths[b] += x1 - x0;
         }
@@ -2654,6 +2659,23 @@ bool appendInSteps()
 
 double appendStepsRatio() { return appendInSteps(), gAppendRatio.load(std::memory_order_relaxed); }
 
+// The band height of the fast Drop path: setBandRows, else TILELAB_CPU_BAND_ROWS=4|8, else
+// 0 (chosen per frame by ModeChoice).
+static std::atomic<int> gBandRows{-1};   // -1: not read yet
+void setBandRows(uint32_t rows) { gBandRows.store(rows == 4 || rows == 8 ? int(rows) : 0, std::memory_order_relaxed); }
+uint32_t bandRowsSetting()
+{
+    int v = gBandRows.load(std::memory_order_relaxed);
+    if (v < 0) {
+        const char* e = std::getenv("TILELAB_CPU_BAND_ROWS");
+        v = e && std::strcmp(e, "4") == 0 ? 4 : e && std::strcmp(e, "8") == 0 ? 8 : 0;
+        int expected = -1;   // (a setBandRows meanwhile wins)
+        gBandRows.compare_exchange_strong(expected, v, std::memory_order_relaxed);
+        v = gBandRows.load(std::memory_order_relaxed);
+    }
+    return uint32_t(v);
+}
+
 // Rows ya..yb-1 of a direct band by appends: the rows' per-tile counts from a difference array
 // per row over the band's rects, the row's lists laid out tile after tile from where the row
 // starts, then every rect appends its id to its tiles (appendRects), rects in ascending id (so
@@ -2782,13 +2804,24 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
     }
 }
 
-CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count)
+CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count, bool rects)
 {
     int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
-    if (threads > 1 && options.threads == 0) {   // all cores only where that is faster here
-        choiceMade = true;
-        if (!threadChoice.next(count)) threads = 1;
+    // The modes this frame may use (ModeChoice.h): all cores only where that is faster here
+    // (threads = 0), bands of 4 or 8 rows (rects) whichever is, unless bandRowsSetting() says.
+    uint32_t allowed = threads > 1 && options.threads == 0 ? (1u << MODE_ALL_THREADS) | 1u : 1u;
+    if (rects) {
+        const uint32_t fixed = bandRowsSetting();
+        if (fixed == 8) allowed <<= MODE_TALL_BANDS;
+        else if (fixed == 0) allowed |= allowed << MODE_TALL_BANDS;
     }
+    int mode = std::countr_zero(allowed);
+    if (std::popcount(allowed) > 1) {
+        choiceMade = rects ? &rectsChoice : &rowsChoice;
+        mode = choiceMade->next(count, allowed);
+    }
+    if (threads > 1 && options.threads == 0 && !(mode & MODE_ALL_THREADS)) threads = 1;
+    bandShift = mode & MODE_TALL_BANDS ? 3 : 2;
     lastThreads = threads;
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     // A few chunks per thread, so that a worker that wakes late still finds some, and whoever
@@ -2835,11 +2868,11 @@ uint32_t CpuBinner::Impl::visibleOfChunks(uint32_t chunks) const
 
 void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
-    const FastSplit split = startFast(lights.size());
+    const FastSplit split = startFast(lights.size(), true);
     const int threads = split.threads;
     const uint32_t chunks = split.chunks;   // chunks of lights: bounds, then their rects into the band lists
     const uint32_t rows = f.grid.tilesY;
-    bandRows = BAND_ROWS;
+    bandRows = 1u << bandShift;
     bandCount = (rows + bandRows - 1) / bandRows;
     growTo(rects, lights.size());
     growTo(chunkRectPtr, chunks);
@@ -2921,7 +2954,7 @@ void CpuBinner::Impl::binFastRects(std::span<const glm::vec4> lights, const Fram
 void CpuBinner::Impl::binFast(std::span<const glm::vec4> lights, const FrameCtx& f, TileLists& out)
 {
     if (options.overflow == OverflowPolicy::Drop) return binFastRects(lights, f, out);
-    const FastSplit split = startFast(lights.size());
+    const FastSplit split = startFast(lights.size(), false);
     const int threads = split.threads;
     const uint32_t chunks = split.chunks;
     const uint32_t rows = f.grid.tilesY, tiles = f.grid.tileCount();
@@ -3015,6 +3048,7 @@ const BinningOptions& CpuBinner::options() const { return mImpl->options; }
 double CpuBinner::lastMs() const { return mImpl->lastMs; }
 int CpuBinner::threadCount() const { return mImpl->resolvedThreads(); }
 int CpuBinner::lastThreads() const { return mImpl->options.variant == CpuTilerVariant::Thesis ? 1 : mImpl->lastThreads; }
+uint32_t CpuBinner::lastBandRows() const { return 1u << mImpl->bandShift; }
 
 void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& view, const glm::mat4& proj,
                     const TileGrid& grid, TileLists& out, std::span<const glm::vec2> tileDepth,
@@ -3055,11 +3089,11 @@ void CpuBinner::bin(std::span<const glm::vec4> lightsWorld, const glm::mat4& vie
     if ((grid.tileSize & (grid.tileSize - 1)) == 0) f.tileInv = 1.0f / float(grid.tileSize);
     f.sf.set(f.worldPlanes, f.view.view, f.view.proj, f.view.nearZ, f.view.viewport.x, f.view.viewport.y);
     mImpl->prepareOut(f, out);
-    mImpl->choiceMade = false;
+    mImpl->choiceMade = nullptr;
     if (mImpl->options.variant == CpuTilerVariant::Thesis) mImpl->binThesis(lightsWorld, f, out);
     else mImpl->binFast(lightsWorld, f, out);
     mImpl->lastMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (mImpl->choiceMade) mImpl->threadChoice.record(mImpl->lastMs);
+    if (mImpl->choiceMade) mImpl->choiceMade->record(mImpl->lastMs);
 }
 
 }  // namespace tl::binning

@@ -118,7 +118,7 @@ struct BinningOptions {
     CpuTilerVariant variant = CpuTilerVariant::Fast;
     uint32_t tileDepth = 128;  // lights kept per tile (Drop/Importance), >= 1
     int threads = 0;           // Fast only; 0 = all cores, or one thread where that is faster
-                               // on this machine, measured as it runs (ThreadChoice.h)
+                               // on this machine, measured as it runs (ModeChoice.h)
     // Sphere method: per tile row, narrow the x range to the sphere's real extent in that row,
     // so round lights do not fill squares. Exact maths, stays conservative. Not in the thesis
     // (it binned plain rects): compare the variants with it off, as the goals do. With it on,
@@ -150,6 +150,7 @@ public:
     double lastMs() const;       // wall time of the last bin() call
     int threadCount() const;     // threads the Fast variant may use (the pool's size)
     int lastThreads() const;     // threads the last bin() ran on (threads = 0: 1 or all)
+    uint32_t lastBandRows() const;   // tile rows per band of the last fast Drop frame (4 or 8)
 
 private:
     struct Impl;
@@ -170,5 +171,11 @@ bool setVectorRowSweep(bool allowed);
 bool appendInSteps();
 void setAppendInSteps(bool steps);
 double appendStepsRatio();   // the timing's steps / per-tile time ratio (0 when not timed)
+
+// The fast variant's Drop path (plain rects or rows) bins in bands of 4 or 8 tile rows (the same lists
+// either way): 0 = chosen per frame by what each took here (ModeChoice.h), else 4 or 8 always.
+// Set by TILELAB_CPU_BAND_ROWS=4|8, or by setBandRows (tests, A/B runs; other values mean 0).
+uint32_t bandRowsSetting();
+void setBandRows(uint32_t rows);
 
 }  // namespace tl::binning

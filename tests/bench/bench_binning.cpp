@@ -12,7 +12,7 @@
 // timed on its own; counters thesis_us / fast_us (means) and speedup = their ratio. On a machine
 // whose speed drifts (a VM: up to 1.5x within minutes) this ratio is steadier than two separate
 // cases' times, which are measured minutes apart. goal/.../T1: the same with the fast variant on
-// one thread (what ThreadChoice picks at 2000 lights where waking a worker costs more than it brings).
+// one thread (what ModeChoice picks at 2000 lights where waking a worker costs more than it brings).
 // paced/<scene>/<variant>[/sphere+rows]/S16/L<lights>[/T<threads>]: one bin() per "frame", the calling thread
 // busy for 2 ms in between (the rest of a frame), so the pool's workers have gone to sleep when
 // it starts, as in the app; the time of bin() alone. Back-to-back cases find them still spinning.
@@ -29,12 +29,19 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "CpuBinner.h"
+#include "ModeChoice.h"
 
 using namespace tl::binning;
 
 namespace {
 
 enum class SceneKind { Courtyard, Landscape };
+
+// Frames binned before a case is timed: the buffers and the pool, and the fast variant's first
+// measurement of each of its modes (ModeChoice.h: a burst of BURST frames per mode, one thread or
+// all x bands of 4 or 8 rows), so that a case times the steady state a running app is in -- at
+// 100k lights a case runs only ~10-30 frames, of which those 12 would otherwise be most.
+constexpr int WARMUP_FRAMES = 1 + ModeChoice::MODES * int(ModeChoice::BURST);
 
 struct BenchScene {
     glm::mat4 view, proj;
@@ -93,7 +100,7 @@ void runCase(benchmark::State& state, Case c)
     o.threads = c.threads;
     binner.setOptions(o);
     TileLists lists;
-    binner.bin(s.lights, s.view, s.proj, grid, lists);  // warm-up: buffers, thread pool
+    for (int i = 0; i < WARMUP_FRAMES; ++i) binner.bin(s.lights, s.view, s.proj, grid, lists);
     for (auto _ : state) {
         binner.bin(s.lights, s.view, s.proj, grid, lists);
         benchmark::DoNotOptimize(lists.count.data());
@@ -140,7 +147,7 @@ void runGoal(benchmark::State& state, SceneKind kind, uint32_t count, int fastTh
     fast.setOptions(o);
     TileLists a, b;
     thesis.bin(s.lights, s.view, s.proj, grid, a);
-    fast.bin(s.lights, s.view, s.proj, grid, b);
+    for (int i = 0; i < WARMUP_FRAMES; ++i) fast.bin(s.lights, s.view, s.proj, grid, b);
     using Clock = std::chrono::steady_clock;
     double thesisS = 0, fastS = 0;
     bool thesisFirst = true;
@@ -181,7 +188,7 @@ void runPaced(benchmark::State& state, SceneKind kind, CpuTilerVariant variant, 
     o.threads = threads;
     binner.setOptions(o);
     TileLists lists;
-    binner.bin(s.lights, s.view, s.proj, grid, lists);
+    for (int i = 0; i < WARMUP_FRAMES; ++i) binner.bin(s.lights, s.view, s.proj, grid, lists);
     using Clock = std::chrono::steady_clock;
     for (auto _ : state) {
         for (const Clock::time_point until = Clock::now() + std::chrono::milliseconds(2); Clock::now() < until;) {

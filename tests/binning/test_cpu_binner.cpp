@@ -2,6 +2,7 @@
 // variants and determinism.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <numeric>
@@ -10,7 +11,7 @@
 
 #include "BinningTestUtil.h"
 #include "CpuBinner.h"
-#include "ThreadChoice.h"
+#include "ModeChoice.h"
 
 using namespace tl::binning;
 using tl::binning::test::Scene;
@@ -412,13 +413,16 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisWithoutNearLights)
             s.lights = far;
             for (uint32_t depth : {8u, 512u}) {
                 const TileLists a = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, false));
-                for (int threads : {1, 2, 3}) {
-                    const TileLists b = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
-                    ASSERT_TRUE(test::sameLists(a, b)) << "tile " << tileSize << " seed " << seed << " depth " << depth
-                                                       << " threads " << threads;
-                    ASSERT_TRUE(test::compactPacked(b)) << "tile " << tileSize << " seed " << seed << " threads " << threads;
-                    ASSERT_EQ(a.visibleLights, b.visibleLights);
-                }
+                for (int threads : {1, 2, 3})
+                    for (uint32_t bandRows : {4u, 8u}) {
+                        setBandRows(bandRows);
+                        const TileLists b = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
+                        setBandRows(0);
+                        ASSERT_TRUE(test::sameLists(a, b)) << "tile " << tileSize << " seed " << seed << " depth " << depth
+                                                           << " threads " << threads << " band rows " << bandRows;
+                        ASSERT_TRUE(test::compactPacked(b)) << "tile " << tileSize << " seed " << seed << " threads " << threads;
+                        ASSERT_EQ(a.visibleLights, b.visibleLights);
+                    }
             }
         }
     }
@@ -468,7 +472,8 @@ TEST(CpuBinnerPool, LateWorkersAndMixedRegions)
     }
 }
 
-// threads = 0: each frame on one thread or on all (ThreadChoice), the lists the same either way:
+// threads = 0: each frame on one thread or on all (ModeChoice; plain rects: in bands of 4 or 8
+// rows too), the lists the same either way:
 // frame after frame, some after a pause (the workers asleep), every one equals a single-thread
 // binner's, and on a machine with several cores both modes ran (the first frames measure both).
 TEST(CpuBinnerPool, AdaptiveThreadsSameLists)
@@ -481,10 +486,12 @@ TEST(CpuBinnerPool, AdaptiveThreadsSameLists)
         b.setOptions(opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, 16, rows, 0));
         TileLists l;
         std::set<int> used;
+        std::set<uint32_t> bands;
         for (int frame = 0; frame < 80; ++frame) {
             if (frame % 9 == 4) std::this_thread::sleep_for(std::chrono::milliseconds(2));
             b.bin(s.lights, s.view, s.proj, g, l);
             used.insert(b.lastThreads());
+            bands.insert(b.lastBandRows());
             ASSERT_TRUE(test::sameLists(ref, l)) << "rows " << rows << " frame " << frame;
         }
         const int all = b.threadCount();
@@ -492,47 +499,97 @@ TEST(CpuBinnerPool, AdaptiveThreadsSameLists)
         if (all > 1) {
             EXPECT_EQ(used.size(), 2u);
         }
+        if (!rows && bandRowsSetting() == 0) {   // (plain rects: both band heights were measured)
+            EXPECT_EQ(bands, (std::set<uint32_t>{4u, 8u}));
+        }
     }
 }
 
-// The policy alone, on made-up times: both modes measured first (a burst each, only its last
-// call counted), then the faster used, the other re-measured every PERIOD calls, and a change in
-// the times followed; light-count classes apart.
-TEST(ThreadChoicePolicy, MeasuresBothThenUsesTheFaster)
+// The policy alone, on made-up times, two modes (one thread, all): both measured first (a burst
+// each, only its last call counted), then the faster used, the other re-measured every PERIOD
+// calls, and a change in the times followed; light-count classes apart.
+TEST(ModeChoicePolicy, MeasuresBothThenUsesTheFaster)
 {
-    ThreadChoice c;
+    ModeChoice c;
     auto call = [&](size_t lights, double serialMs, double parallelMs) {
-        const bool all = c.next(lights);
+        const bool all = c.next(lights, 3u) == 1;
         c.record(all ? parallelMs : serialMs);
         return all;
     };
-    // The first burst: all threads, only the third call counted.
-    EXPECT_TRUE(c.next(3000)); c.record(50.0);
-    EXPECT_TRUE(c.next(3000)); c.record(50.0);
-    EXPECT_TRUE(c.next(3000)); c.record(2.0);
-    EXPECT_DOUBLE_EQ(c.parallelMs(3000), 2.0);
+    // The first burst: all threads (the highest mode), only the third call counted.
+    EXPECT_EQ(c.next(3000, 3u), 1); c.record(50.0);
+    EXPECT_EQ(c.next(3000, 3u), 1); c.record(50.0);
+    EXPECT_EQ(c.next(3000, 3u), 1); c.record(2.0);
+    EXPECT_DOUBLE_EQ(c.ms(3000, 1), 2.0);
     // Then one thread, the same way.
-    for (int i = 0; i < int(ThreadChoice::BURST); ++i) EXPECT_FALSE(call(3000, 1.0, 2.0));
-    EXPECT_DOUBLE_EQ(c.serialMs(3000), 1.0);
+    for (int i = 0; i < int(ModeChoice::BURST); ++i) EXPECT_FALSE(call(3000, 1.0, 2.0));
+    EXPECT_DOUBLE_EQ(c.ms(3000, 0), 1.0);
     // One thread is faster: used, except for a burst of all threads every PERIOD calls.
     int parallel = 0;
-    const int calls = 4 * int(ThreadChoice::PERIOD);
+    const int calls = 4 * int(ModeChoice::PERIOD);
     for (int i = 0; i < calls; ++i) parallel += call(3000, 1.0, 2.0);
-    EXPECT_EQ(parallel, 4 * int(ThreadChoice::BURST));
+    EXPECT_EQ(parallel, 4 * int(ModeChoice::BURST));
     // All threads become faster (e.g. frames now come back to back): the next re-measurement
     // finds it, and from then on all threads are used but for the bursts of one thread.
-    for (int i = 0; i < int(ThreadChoice::PERIOD) + int(ThreadChoice::BURST); ++i) call(3000, 1.0, 0.5);
-    EXPECT_DOUBLE_EQ(c.parallelMs(3000), 0.5);
+    for (int i = 0; i < int(ModeChoice::PERIOD) + int(ModeChoice::BURST); ++i) call(3000, 1.0, 0.5);
+    EXPECT_DOUBLE_EQ(c.ms(3000, 1), 0.5);
     int serial = 0;
     for (int i = 0; i < calls; ++i) serial += !call(3000, 1.0, 0.5);
-    EXPECT_EQ(serial, 4 * int(ThreadChoice::BURST));
+    EXPECT_EQ(serial, 4 * int(ModeChoice::BURST));
     // The mode in use follows its times smoothly.
     for (int i = 0; i < 20; ++i) call(3000, 1.0, 0.7);
-    EXPECT_GT(c.parallelMs(3000), 0.69);
-    EXPECT_LT(c.parallelMs(3000), 0.7);
+    EXPECT_GT(c.ms(3000, 1), 0.69);
+    EXPECT_LT(c.ms(3000, 1), 0.7);
     // Another class of light counts starts over.
-    EXPECT_TRUE(c.next(100000));
-    EXPECT_DOUBLE_EQ(c.serialMs(100000), 0.0);
+    EXPECT_EQ(c.next(100000, 3u), 1);
+    EXPECT_DOUBLE_EQ(c.ms(100000, 0), 0.0);
+}
+
+// Four modes, one of them not allowed at times: each allowed one measured once (highest first),
+// then the fastest used; every PERIOD calls one other re-measured: the runner-up, every fourth
+// time the next in turn; a mode not allowed is never returned.
+TEST(ModeChoicePolicy, FourModesRunnerUpAndInTurn)
+{
+    ModeChoice c;
+    const double times[4] = {3.0, 2.0, 1.0, 4.0};   // mode 2 the fastest, mode 1 the runner-up
+    std::array<int, 4> used{};
+    auto call = [&](uint32_t allowed) {
+        const int m = c.next(5000, allowed);
+        EXPECT_TRUE(allowed >> m & 1u) << m;
+        ++used[size_t(m)];
+        c.record(times[m]);
+        return m;
+    };
+    for (int expect : {3, 2, 1, 0})
+        for (int i = 0; i < int(ModeChoice::BURST); ++i) EXPECT_EQ(call(15u), expect);
+    used = {};
+    const int periods = 12, calls = periods * int(ModeChoice::PERIOD);
+    for (int i = 0; i < calls; ++i) call(15u);
+    // 9 runner-up bursts (mode 1), 3 in turn (modes 1, 3, 0)
+    EXPECT_EQ(used[1], 10 * int(ModeChoice::BURST));
+    EXPECT_EQ(used[3], int(ModeChoice::BURST));
+    EXPECT_EQ(used[0], int(ModeChoice::BURST));
+    EXPECT_EQ(used[2], calls - periods * int(ModeChoice::BURST));
+    // Mode 2 not allowed: the fastest of the others (mode 1).
+    for (int i = 0; i < 10; ++i) EXPECT_EQ(call(11u), 1);
+    // Only one mode allowed: that one.
+    for (int i = 0; i < 10; ++i) EXPECT_EQ(call(1u << 3), 3);
+}
+
+// A frame far slower than usual (the VM interrupted it) moves the mode in use's time by at most
+// OUTLIER times its weight, so one such frame does not switch to a slower mode.
+TEST(ModeChoicePolicy, OneSlowFrameDoesNotSwitch)
+{
+    ModeChoice c;
+    auto call = [&](double serialMs, double parallelMs) {
+        const bool all = c.next(3000, 3u) == 1;
+        c.record(all ? parallelMs : serialMs);
+        return all;
+    };
+    for (int i = 0; i < 2 * int(ModeChoice::BURST); ++i) call(1.0, 1.3);   // one thread the faster
+    EXPECT_FALSE(call(10.0, 1.3));   // one frame ten times as slow
+    EXPECT_FALSE(call(1.0, 1.3));
+    EXPECT_LT(c.ms(3000, 0), 1.3);
 }
 
 TEST(CpuBinner, BuffersReusedAcrossFrames)
@@ -570,14 +627,18 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisSaturated)
                     if (depth < 255) {
                         EXPECT_GT(a.droppedRefs(), 0u);
                     }
-                    for (int threads : {1, 2, 3}) {
-                        const TileLists b =
-                            binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
-                        ASSERT_TRUE(test::sameLists(a, b)) << toString(m) << " depth " << depth << " threads "
-                                                           << threads << " seed " << seed << " S " << tileSize;
-                        ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
-                        ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
-                    }
+                    for (int threads : {1, 2, 3})
+                        for (uint32_t bandRows : {4u, 8u}) {
+                            setBandRows(bandRows);
+                            const TileLists b =
+                                binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
+                            setBandRows(0);
+                            ASSERT_TRUE(test::sameLists(a, b)) << toString(m) << " depth " << depth << " threads "
+                                                               << threads << " seed " << seed << " S " << tileSize
+                                                               << " band rows " << bandRows;
+                            ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
+                            ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
+                        }
                 }
             }
         }
@@ -631,10 +692,12 @@ TEST(CpuBinnerDeterminism, RowSweepAndScalarPathsMatchThesis)
                     if (sweep && !haveSweep) continue;
                     setVectorRowSweep(sweep);
                     for (int threads : {1, 2})
-                        for (bool steps : {false, true}) {   // (the two append kernels)
+                        for (bool steps : {false, true}) {   // (the two append kernels; both band heights)
                             setAppendInSteps(steps);
+                            setBandRows(steps ? 8 : 4);
                             const TileLists b = binScene(
                                 s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, refine, threads));
+                            setBandRows(0);
                             ASSERT_TRUE(test::sameLists(a, b)) << "sweep " << sweep << " refine " << refine << " depth " << depth
                                                                << " threads " << threads << " seed " << seed << " steps " << steps;
                             ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
