@@ -2062,7 +2062,7 @@ size_t CpuBinner::Impl::refineChunk(std::span<const glm::vec4> lights, size_t i0
 //   0  per chunk of lights (1-4 per thread): cull + bounds (sphere: 4 or 16 lights per SIMD op,
 //      closed form, SphereSoa.h), tile rects stored compacted from the chunk's first light
 //      (refineRows: then cut into rows, refineChunk), the chunk's count of rects per band of
-//      BAND_ROWS tile rows  | prefix sums
+//      bandRows (4 or 8) tile rows  | prefix sums
 //   1  per chunk: its rects copied into the band lists (chunk order + ascending slots =
 //      ascending id)
 //   2  per band (dearest first; a band owns its tiles): per light O(1) on a 2D difference grid
@@ -2562,6 +2562,7 @@ inline void appendRects(const TileRect* r, const TileRect* rEnd, int lo, int hi,
         if (y0 > y1) continue;
         uint32_t* c = cursors + size_t(y0 - lo) * stride + l.tx0;
         const int w = l.tx1 + 1 - l.tx0;
+        assert(w > 0);   // (the do-while loops below; empty rects are never emitted)
         for (int rowsLeft = y1 - y0 + 1; rowsLeft > 0; --rowsLeft, c += stride) {
             uint32_t* __restrict p = c;
             if constexpr (Steps) {
@@ -2821,7 +2822,7 @@ CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count, bool rects)
         mode = choiceMade->next(count, allowed);
     }
     if (threads > 1 && options.threads == 0 && !(mode & MODE_ALL_THREADS)) threads = 1;
-    bandShift = mode & MODE_TALL_BANDS ? 3 : 2;
+    if (rects) bandShift = mode & MODE_TALL_BANDS ? 3 : 2;
     lastThreads = threads;
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
     // A few chunks per thread, so that a worker that wakes late still finds some, and whoever
@@ -3041,6 +3042,12 @@ CpuBinner::~CpuBinner() = default;
 void CpuBinner::setOptions(const BinningOptions& options)
 {
     assert(options.tileDepth >= 1);
+    // (the choosers' modes 0 and 2 mean one thread with threads = 0, `threads` threads else: a
+    // change of it makes their times another mode's)
+    if (options.threads != mImpl->options.threads) {
+        mImpl->rowsChoice = ModeChoice{};
+        mImpl->rectsChoice = ModeChoice{};
+    }
     mImpl->options = options;
 }
 

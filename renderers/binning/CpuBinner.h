@@ -27,7 +27,7 @@
 //           whoever is there claims -- the caller alone until a worker wakes (a sleeping worker
 //           takes tens of microseconds to, as long as a whole frame's binning at a few thousand
 //           lights: the caller never waits for one to arrive). Lights in chunks, 1-4 per thread
-//           (bounds, compacted tile rects, band lists of 4 tile rows), then bands handed out
+//           (bounds, compacted tile rects, band lists of 4 or 8 tile rows: ModeChoice.h), then bands handed out
 //           dynamically, twice: first per light O(1) on a 2D difference grid (exact candidate and
 //           dropped counts, the band's kept total); after a prefix sum over the bands, each band
 //           writes its tiles' offsets (compact lists: tile after tile, no fixed `depth` stride)
@@ -57,8 +57,8 @@
 //           per-tile counts come instead from a difference grid of the whole screen (a copy per
 //           thread, summed), four updates per rect as it is copied into its bands, then vector
 //           prefix sums (no per-band pass);
-//           a direct band counted per tile gets its offsets by an AVX-512 exclusive scan of the
-//           counts (any thread count). Same lists either way
+//           a direct band counted per tile gets its offsets by an AVX-512 / AVX2 exclusive scan of
+//           the counts (any thread count). Same lists either way
 //           (TILELAB_CPU_AVX512=0, TILELAB_CPU_AVX2=0 / setVectorRowSweep(false) turn the
 //           vector paths off).
 //   Fast, Drop with refineRows: the bounds pass cuts every light that rowSpan refines (3+ x 3+

@@ -37,10 +37,11 @@ namespace {
 
 enum class SceneKind { Courtyard, Landscape };
 
-// Frames binned before a case is timed: the buffers and the pool, and the fast variant's first
-// measurement of each of its modes (ModeChoice.h: a burst of BURST frames per mode, one thread or
-// all x bands of 4 or 8 rows), so that a case times the steady state a running app is in -- at
-// 100k lights a case runs only ~10-30 frames, of which those 12 would otherwise be most.
+// Frames binned before a case is timed, paced as the timed ones: the buffers and the pool, and the
+// fast variant's first measurement of each of its modes (ModeChoice.h: a burst of BURST frames
+// per mode, one thread or all x bands of 4 or 8 rows), so that a case times the steady state a
+// running app is in -- at 100k lights a case runs only ~10-30 frames, of which those 12 would
+// otherwise be most.
 constexpr int WARMUP_FRAMES = 1 + ModeChoice::MODES * int(ModeChoice::BURST);
 
 struct BenchScene {
@@ -146,8 +147,10 @@ void runGoal(benchmark::State& state, SceneKind kind, uint32_t count, int fastTh
     o.threads = fastThreads;
     fast.setOptions(o);
     TileLists a, b;
-    thesis.bin(s.lights, s.view, s.proj, grid, a);
-    for (int i = 0; i < WARMUP_FRAMES; ++i) fast.bin(s.lights, s.view, s.proj, grid, b);
+    for (int i = 0; i < WARMUP_FRAMES; ++i) {   // (as timed below: the thesis loop between fast frames)
+        thesis.bin(s.lights, s.view, s.proj, grid, a);
+        fast.bin(s.lights, s.view, s.proj, grid, b);
+    }
     using Clock = std::chrono::steady_clock;
     double thesisS = 0, fastS = 0;
     bool thesisFirst = true;
@@ -188,11 +191,14 @@ void runPaced(benchmark::State& state, SceneKind kind, CpuTilerVariant variant, 
     o.threads = threads;
     binner.setOptions(o);
     TileLists lists;
-    for (int i = 0; i < WARMUP_FRAMES; ++i) binner.bin(s.lights, s.view, s.proj, grid, lists);
     using Clock = std::chrono::steady_clock;
-    for (auto _ : state) {
+    auto restOfFrame = [] {
         for (const Clock::time_point until = Clock::now() + std::chrono::milliseconds(2); Clock::now() < until;) {
         }
+    };
+    for (int i = 0; i < WARMUP_FRAMES; ++i) restOfFrame(), binner.bin(s.lights, s.view, s.proj, grid, lists);
+    for (auto _ : state) {
+        restOfFrame();
         const Clock::time_point t0 = Clock::now();
         binner.bin(s.lights, s.view, s.proj, grid, lists);
         benchmark::DoNotOptimize(lists.count.data());

@@ -415,9 +415,10 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisWithoutNearLights)
                 const TileLists a = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Thesis, depth, false));
                 for (int threads : {1, 2, 3})
                     for (uint32_t bandRows : {4u, 8u}) {
+                        const uint32_t setting = bandRowsSetting();
                         setBandRows(bandRows);
                         const TileLists b = binScene(s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
-                        setBandRows(0);
+                        setBandRows(setting);
                         ASSERT_TRUE(test::sameLists(a, b)) << "tile " << tileSize << " seed " << seed << " depth " << depth
                                                            << " threads " << threads << " band rows " << bandRows;
                         ASSERT_TRUE(test::compactPacked(b)) << "tile " << tileSize << " seed " << seed << " threads " << threads;
@@ -472,8 +473,8 @@ TEST(CpuBinnerPool, LateWorkersAndMixedRegions)
     }
 }
 
-// threads = 0: each frame on one thread or on all (ModeChoice; plain rects: in bands of 4 or 8
-// rows too), the lists the same either way:
+// threads = 0: each frame on one thread or on all (ModeChoice; Drop: in bands of 4 or 8 rows
+// too), the lists the same either way:
 // frame after frame, some after a pause (the workers asleep), every one equals a single-thread
 // binner's, and on a machine with several cores both modes ran (the first frames measure both).
 TEST(CpuBinnerPool, AdaptiveThreadsSameLists)
@@ -499,7 +500,7 @@ TEST(CpuBinnerPool, AdaptiveThreadsSameLists)
         if (all > 1) {
             EXPECT_EQ(used.size(), 2u);
         }
-        if (!rows && bandRowsSetting() == 0) {   // (plain rects: both band heights were measured)
+        if (bandRowsSetting() == 0) {   // (Drop, plain rects or rows: both band heights were measured)
             EXPECT_EQ(bands, (std::set<uint32_t>{4u, 8u}));
         }
     }
@@ -576,6 +577,17 @@ TEST(ModeChoicePolicy, FourModesRunnerUpAndInTurn)
     for (int i = 0; i < 10; ++i) EXPECT_EQ(call(1u << 3), 3);
 }
 
+// A burst of a mode that the next call no longer allows ends there: that call gets an allowed mode.
+TEST(ModeChoicePolicy, BurstOfAModeNoLongerAllowedEnds)
+{
+    ModeChoice c;
+    EXPECT_EQ(c.next(5000, 15u), 3);   // (the burst measuring mode 3 starts)
+    c.record(1.0);
+    const int m = c.next(5000, 7u);
+    EXPECT_NE(m, 3);
+    EXPECT_TRUE(7u >> m & 1u);
+}
+
 // A frame far slower than usual (the VM interrupted it) moves the mode in use's time by at most
 // OUTLIER times its weight, so one such frame does not switch to a slower mode.
 TEST(ModeChoicePolicy, OneSlowFrameDoesNotSwitch)
@@ -629,10 +641,11 @@ TEST(CpuBinnerDeterminism, FastPlainRectsMatchThesisSaturated)
                     }
                     for (int threads : {1, 2, 3})
                         for (uint32_t bandRows : {4u, 8u}) {
+                            const uint32_t setting = bandRowsSetting();
                             setBandRows(bandRows);
                             const TileLists b =
                                 binScene(s, g, opts(m, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, false, threads));
-                            setBandRows(0);
+                            setBandRows(setting);
                             ASSERT_TRUE(test::sameLists(a, b)) << toString(m) << " depth " << depth << " threads "
                                                                << threads << " seed " << seed << " S " << tileSize
                                                                << " band rows " << bandRows;
@@ -692,14 +705,17 @@ TEST(CpuBinnerDeterminism, RowSweepAndScalarPathsMatchThesis)
                     if (sweep && !haveSweep) continue;
                     setVectorRowSweep(sweep);
                     for (int threads : {1, 2})
-                        for (bool steps : {false, true}) {   // (the two append kernels; both band heights)
+                        for (int k = 0; k < 4; ++k) {   // (the two append kernels x both band heights)
+                            const bool steps = k & 1;
+                            const uint32_t bandRows = k & 2 ? 8 : 4, setting = bandRowsSetting();
                             setAppendInSteps(steps);
-                            setBandRows(steps ? 8 : 4);
+                            setBandRows(bandRows);
                             const TileLists b = binScene(
                                 s, g, opts(BoundsMethod::Sphere, OverflowPolicy::Drop, CpuTilerVariant::Fast, depth, refine, threads));
-                            setBandRows(0);
+                            setBandRows(setting);
                             ASSERT_TRUE(test::sameLists(a, b)) << "sweep " << sweep << " refine " << refine << " depth " << depth
-                                                               << " threads " << threads << " seed " << seed << " steps " << steps;
+                                                               << " threads " << threads << " seed " << seed << " steps " << steps
+                                                               << " band rows " << bandRows;
                             ASSERT_EQ(a.droppedRefs(), b.droppedRefs());
                             ASSERT_TRUE(test::compactPacked(b)) << "depth " << depth << " threads " << threads;
                         }
