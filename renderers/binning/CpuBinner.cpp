@@ -2808,12 +2808,14 @@ void CpuBinner::Impl::fillBandSaturated(uint32_t band, Scratch& s, const FrameCt
 CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count, bool rects)
 {
     int threads = count < PARALLEL_MIN_LIGHTS ? 1 : resolvedThreads();
-    // The modes this frame may use (ModeChoice.h): all cores only where that is faster here
-    // (threads = 0), bands of 4 or 8 rows (rects) whichever is, unless bandRowsSetting() says.
-    uint32_t allowed = threads > 1 && options.threads == 0 ? (1u << MODE_ALL_THREADS) | 1u : 1u;
+    // The modes this frame may use (ModeChoice.h), as a set (bit m = mode m; a mode's value is its
+    // MODE_* bits): all cores only where that is faster here (threads = 0), bands of 4 or 8 rows
+    // (rects) whichever is, unless bandRowsSetting() says.
+    const bool choosesThreads = threads > 1 && options.threads == 0;
+    uint32_t allowed = choosesThreads ? (1u << MODE_ALL_THREADS) | 1u : 1u;
     if (rects) {
         const uint32_t fixed = bandRowsSetting();
-        if (fixed == 8) allowed <<= MODE_TALL_BANDS;
+        if (fixed == 8) allowed <<= MODE_TALL_BANDS;   // (each mode m -> m | MODE_TALL_BANDS)
         else if (fixed == 0) allowed |= allowed << MODE_TALL_BANDS;
     }
     int mode = std::countr_zero(allowed);
@@ -2821,7 +2823,7 @@ CpuBinner::Impl::FastSplit CpuBinner::Impl::startFast(size_t count, bool rects)
         choiceMade = rects ? &rectsChoice : &rowsChoice;
         mode = choiceMade->next(count, allowed);
     }
-    if (threads > 1 && options.threads == 0 && !(mode & MODE_ALL_THREADS)) threads = 1;
+    if (choosesThreads && !(mode & MODE_ALL_THREADS)) threads = 1;
     if (rects) bandShift = mode & MODE_TALL_BANDS ? 3 : 2;
     lastThreads = threads;
     if (threads > 1 && (!pool || pool->size() != threads)) pool = std::make_unique<WorkerPool>(threads);
